@@ -1,0 +1,2 @@
+//! frfsweep: quarter-car suspension variants simulated in bulk and turned into
+//! frequency response functions.
