@@ -1,2 +1,17 @@
 //! frfsweep: quarter-car suspension variants simulated in bulk and turned into
 //! frequency response functions.
+//!
+//! - [`model`]: the physics (spring, damper, tire, equations of motion, static equilibrium).
+//! - [`excitation`]: road inputs (sine, chirps, EUSAMA, ISO 8608).
+//! - [`engine`]: integration (RK4 over batches of variants).
+//! - [`observe`]: streaming observers (first harmonic, statistics, histograms).
+//! - [`sweep`]: sweep files, variants and their expansion.
+//! - [`output`]: run directories, `.npy`, CSV and manifests, written atomically.
+
+pub mod engine;
+pub mod error;
+pub mod excitation;
+pub mod model;
+pub mod observe;
+
+pub use error::{Error, Result};

@@ -1,0 +1,74 @@
+//! The library's error type. Every message names the field (and the sweep-file line where there
+//! is one) so a user can fix the input without reading code.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in frfsweep.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A sweep file that does not parse or does not fit the format.
+    #[error("{file}: {message}")]
+    SpecSyntax {
+        /// The sweep file.
+        file: String,
+        /// The parser's message (it carries line and column).
+        message: String,
+    },
+    /// A value that parses but is not physical or not consistent.
+    #[error("{file}{line}: `{field}`: {reason}", line = line.map(|l| format!(":{l}")).unwrap_or_default())]
+    InvalidParameter {
+        /// The sweep file (or `<built-in>`).
+        file: String,
+        /// 1-based line of the field in the file, where known.
+        line: Option<usize>,
+        /// Dotted field name, e.g. `vehicle.sprung_mass`.
+        field: String,
+        /// What is wrong and what would be right.
+        reason: String,
+    },
+    /// A time step RK4 cannot integrate stably.
+    #[error("{file}{line}: `integration.dt` = {dt} s is unstable: the stiffest mode ({what}) has |λ| = {lambda:.1} rad/s, RK4 needs dt < {limit:.3e} s (|λ| dt < {margin})", line = line.map(|l| format!(":{l}")).unwrap_or_default())]
+    UnstableTimeStep {
+        /// The sweep file.
+        file: String,
+        /// Line of `dt`.
+        line: Option<usize>,
+        /// The time step (s).
+        dt: f64,
+        /// Largest eigenvalue magnitude (rad/s).
+        lambda: f64,
+        /// Largest stable dt (s).
+        limit: f64,
+        /// The |λ| dt bound used.
+        margin: f64,
+        /// Which configuration gave the stiffest mode.
+        what: String,
+    },
+    /// The physics cannot be set up.
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+    /// Reading or writing a file.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// The system error.
+        source: std::io::Error,
+    },
+    /// Anything else with a message.
+    #[error("{0}")]
+    Other(String),
+}
+
+impl Error {
+    /// Wraps an I/O error with its path.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// Result with [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,56 @@
+//! Road inputs: sine, (composite) chirps with the paper's and the EUSAMA presets, and ISO 8608
+//! random roads. Each gives road displacement and velocity analytically (the tire damper needs
+//! velocity), in f64 with phases computed from elapsed time directly, so nothing drifts over a
+//! 600 s run.
+
+pub mod chirp;
+pub mod iso8608;
+pub mod sine;
+
+pub use chirp::{ChirpSegment, CompositeChirp};
+pub use iso8608::{RandomRoad, RoadClass};
+pub use sine::Sine;
+
+use crate::model::Road;
+
+/// Any road input.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Excitation {
+    /// A pure sine.
+    Sine(Sine),
+    /// A sum of linear chirp segments (one segment is a plain linear chirp).
+    Chirp(CompositeChirp),
+    /// A random road profile after ISO 8608 driven at constant speed.
+    Random(RandomRoad),
+}
+
+impl Excitation {
+    /// Road displacement (m) and velocity (m/s) at time `t` (s).
+    #[inline]
+    pub fn eval(&self, t: f64) -> Road<f64> {
+        match self {
+            Excitation::Sine(s) => s.eval(t),
+            Excitation::Chirp(c) => c.eval(t),
+            Excitation::Random(r) => r.eval(t),
+        }
+    }
+
+    /// Largest frequency the input contains (Hz): sets the time-step and output-rate checks.
+    pub fn max_frequency(&self) -> f64 {
+        match self {
+            Excitation::Sine(s) => s.frequency,
+            Excitation::Chirp(c) => c.max_frequency(),
+            Excitation::Random(r) => r.max_frequency(),
+        }
+    }
+
+    /// Largest road displacement amplitude (m) (a bound, for the random road the sum of the
+    /// harmonic amplitudes).
+    pub fn max_amplitude(&self) -> f64 {
+        match self {
+            Excitation::Sine(s) => s.amplitude,
+            Excitation::Chirp(c) => c.max_amplitude(),
+            Excitation::Random(r) => r.max_amplitude(),
+        }
+    }
+}
