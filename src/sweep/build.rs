@@ -1,0 +1,515 @@
+//! From a parsed sweep file to the physics and the run plan of one variant, checking every value
+//! on the way: each error names its field and, where the file has it, its line.
+
+use super::spec::*;
+use super::Source;
+use crate::engine::{Job, Precision};
+use crate::error::{Error, Result};
+use crate::excitation::{ChirpSegment, CompositeChirp, Excitation, RandomRoad, RoadClass, Sine};
+use crate::model::damper::signed_table;
+use crate::model::table::check_points;
+use crate::model::{
+    BumpStop, Control, Damper, DamperCurve, Friction, HardLimit, Hysteresis, PiecewiseLinear,
+    QuarterCar, ReboundStop, Response, Spring, SpringCurve, Tire,
+};
+use crate::observe::ObserverConfig;
+
+/// Everything needed to run one variant, before it becomes a [`Job`].
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The car as specified.
+    pub car: QuarterCar,
+    /// Road input.
+    pub excitation: Excitation,
+    /// Time step (s).
+    pub dt: f64,
+    /// RK4 steps.
+    pub steps: u64,
+    /// Steps per output sample.
+    pub decimation: u32,
+    /// Start of the measurement window (s).
+    pub measure_start: f64,
+    /// Sine frequency (Hz) and harmonics, for the describing-function observers.
+    pub harmonic: Option<(f64, usize)>,
+    /// Histogram of deflection.
+    pub histogram: Option<(usize, f64, f64)>,
+    /// Float type.
+    pub precision: Precision,
+    /// Responses to report.
+    pub responses: Vec<Response>,
+}
+
+impl Plan {
+    /// Simulated duration (s).
+    pub fn duration(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
+    /// The job for the engine (solves static equilibrium).
+    pub fn job(&self, record: bool) -> Result<Job> {
+        Ok(Job {
+            system: self.car.system()?,
+            excitation: self.excitation.clone(),
+            dt: self.dt,
+            steps: self.steps,
+            decimation: self.decimation,
+            measure_start: self.measure_start,
+            observers: ObserverConfig {
+                harmonic: self.harmonic,
+                histogram: self.histogram,
+                record,
+            },
+        })
+    }
+}
+
+/// Checks values against the file they came from.
+pub(crate) struct Checker<'a> {
+    pub src: &'a Source,
+}
+
+impl Checker<'_> {
+    pub fn err(&self, field: &str, reason: impl Into<String>) -> Error {
+        self.src.invalid(field, reason)
+    }
+
+    fn finite(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.err(field, format!("must be a finite number (got {v})")))
+        }
+    }
+
+    fn positive(&self, field: &str, v: f64) -> Result<f64> {
+        self.finite(field, v)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(field, format!("must be positive (got {v})")))
+        }
+    }
+
+    fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
+        self.finite(field, v)?;
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(field, format!("must not be negative (got {v})")))
+        }
+    }
+
+    fn required<T: Copy>(&self, field: &str, v: Option<T>, kind: &str) -> Result<T> {
+        v.ok_or_else(|| self.err(field, format!("is required for kind = \"{kind}\"")))
+    }
+
+    fn points(&self, field: &str, x: &[f64], y: &[f64], x_name: &str) -> Result<()> {
+        check_points(x, y).map_err(|p| self.err(field, format!("{p} ({x_name} and force)")))
+    }
+}
+
+/// Builds the plan of a spec (one variant: axes already applied).
+pub fn plan(spec: &SweepSpec, src: &Source) -> Result<Plan> {
+    let c = Checker { src };
+    let v = &spec.vehicle;
+    let sprung_mass = c.positive("vehicle.sprung_mass", v.sprung_mass)?;
+    let unsprung_mass = c.positive("vehicle.unsprung_mass", v.unsprung_mass)?;
+    let gravity = c.non_negative("vehicle.gravity", v.gravity)?;
+    let car = QuarterCar {
+        sprung_mass,
+        unsprung_mass,
+        gravity,
+        spring: spring(&spec.spring, &c)?,
+        damper: damper(&spec.damper, &c)?,
+        tire: Tire {
+            stiffness: c.positive("tire.stiffness", spec.tire.stiffness)?,
+            damping: c.non_negative("tire.damping", spec.tire.damping)?,
+            lift_off: spec.tire.lift_off,
+        },
+    };
+    car.system().map_err(|e| c.err("spring", e.to_string()))?;
+
+    let integ = &spec.integration;
+    let dt = c.positive("integration.dt", integ.dt)?;
+    let output_rate = match integ.output_rate {
+        Some(r) => c.positive("integration.output_rate", r)?,
+        None => 1.0 / dt,
+    };
+    let ratio = 1.0 / (dt * output_rate);
+    let decimation = ratio.round();
+    if decimation < 1.0 || (ratio - decimation).abs() > 1e-6 * ratio {
+        return Err(c.err(
+            "integration.output_rate",
+            format!(
+                "{output_rate} Hz is not the integration rate {} Hz divided by a whole number (ratio {ratio:.6})",
+                1.0 / dt
+            ),
+        ));
+    }
+    let (excitation, duration, measure_start, harmonic) = excitation(&spec.excitation, &c)?;
+    let nyquist = 0.5 * output_rate;
+    if excitation.max_frequency() > nyquist {
+        return Err(c.err(
+            "integration.output_rate",
+            format!(
+                "{output_rate} Hz samples the input's top frequency {} Hz below Nyquist: use at least {} Hz",
+                excitation.max_frequency(),
+                2.0 * excitation.max_frequency()
+            ),
+        ));
+    }
+    let steps = (duration / dt).round() as u64;
+    if steps == 0 {
+        return Err(c.err("integration.dt", "the run is shorter than one step"));
+    }
+    let histogram = match &spec.outputs.histogram {
+        Some(h) => {
+            if h.bins == 0 {
+                return Err(c.err("outputs.histogram.bins", "must be at least 1"));
+            }
+            c.finite("outputs.histogram.min", h.min)?;
+            c.finite("outputs.histogram.max", h.max)?;
+            if h.max <= h.min {
+                return Err(c.err("outputs.histogram.max", format!("must exceed min ({} m)", h.min)));
+            }
+            Some((h.bins, h.min, h.max))
+        }
+        None => None,
+    };
+    let mut responses = Vec::new();
+    for (i, name) in spec.outputs.responses.iter().enumerate() {
+        let r = Response::from_name(name).ok_or_else(|| {
+            let all: Vec<_> = Response::ALL.iter().map(|r| r.name()).collect();
+            c.err(
+                &format!("outputs.responses[{i}]"),
+                format!("unknown response \"{name}\"; known: {}", all.join(", ")),
+            )
+        })?;
+        responses.push(r);
+    }
+    for (i, f) in spec.outputs.formats.iter().enumerate() {
+        if !["npy", "csv", "png", "svg"].contains(&f.as_str()) {
+            return Err(c.err(
+                &format!("outputs.formats[{i}]"),
+                format!("unknown format \"{f}\"; known: npy, csv, png, svg"),
+            ));
+        }
+    }
+    Ok(Plan {
+        car,
+        excitation,
+        dt,
+        steps,
+        decimation: decimation as u32,
+        measure_start,
+        harmonic,
+        histogram,
+        precision: integ.precision,
+        responses,
+    })
+}
+
+fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
+    let scale = c.positive("spring.scale", s.scale)?;
+    let curve = match s.kind {
+        SpringKind::Linear => SpringCurve::Linear {
+            rate: scale * c.positive("spring.rate", c.required("spring.rate", s.rate, "linear")?)?,
+        },
+        SpringKind::Table => {
+            let x = s
+                .compression
+                .as_ref()
+                .ok_or_else(|| c.err("spring.compression", "is required for kind = \"table\""))?;
+            let f = s
+                .force
+                .as_ref()
+                .ok_or_else(|| c.err("spring.force", "is required for kind = \"table\""))?;
+            c.points("spring.force", x, f, "compression")?;
+            if f.windows(2).any(|w| w[1] <= w[0]) {
+                return Err(c.err(
+                    "spring.force",
+                    "must strictly increase with compression (a flat segment has no equilibrium)",
+                ));
+            }
+            SpringCurve::Table(PiecewiseLinear::new(x.clone(), f.iter().map(|v| v * scale).collect()))
+        }
+    };
+    let bump_stop = match &s.bump_stop {
+        Some(b) => Some(BumpStop {
+            gap: c.finite("spring.bump_stop.gap", b.gap)?,
+            stiffness: c.positive("spring.bump_stop.stiffness", b.stiffness)?,
+            progression: c.non_negative("spring.bump_stop.progression", b.progression)?,
+        }),
+        None => None,
+    };
+    let hard_limit = match &s.hard_limit {
+        Some(h) => {
+            let compression = c.finite("spring.hard_limit.compression", h.compression)?;
+            if let Some(b) = &bump_stop {
+                if compression <= b.gap {
+                    return Err(c.err(
+                        "spring.hard_limit.compression",
+                        format!("must lie beyond the bump-stop gap ({} m)", b.gap),
+                    ));
+                }
+            }
+            Some(HardLimit {
+                compression,
+                stiffness: c.positive("spring.hard_limit.stiffness", h.stiffness)?,
+            })
+        }
+        None => None,
+    };
+    let rebound_stop = match &s.rebound_stop {
+        Some(r) => Some(ReboundStop {
+            compression: c.finite("spring.rebound_stop.compression", r.compression)?,
+            stiffness: c.positive("spring.rebound_stop.stiffness", r.stiffness)?,
+        }),
+        None => None,
+    };
+    Ok(Spring {
+        curve,
+        bump_stop,
+        hard_limit,
+        rebound_stop,
+        offset: 0.0,
+    })
+}
+
+fn branch(field: &str, b: &DamperBranch, c: &Checker) -> Result<()> {
+    c.points(&format!("{field}.force"), &b.velocity, &b.force, "velocity")?;
+    if b.velocity[0] <= 0.0 {
+        return Err(c.err(
+            &format!("{field}.velocity"),
+            "velocities are magnitudes: must be positive (the origin is implied)",
+        ));
+    }
+    if b.force[0] < 0.0 {
+        return Err(c.err(&format!("{field}.force"), "forces are magnitudes: must not be negative"));
+    }
+    Ok(())
+}
+
+fn table(field: &str, comp: &DamperBranch, reb: &DamperBranch, scale: f64, c: &Checker) -> Result<PiecewiseLinear<f64>> {
+    branch(&format!("{field}compression"), comp, c)?;
+    branch(&format!("{field}rebound"), reb, c)?;
+    Ok(signed_table(&comp.velocity, &comp.force, &reb.velocity, &reb.force).scaled(scale))
+}
+
+fn damper(d: &DamperSpec, c: &Checker) -> Result<Damper<f64>> {
+    let scale = c.non_negative("damper.scale", d.scale)?;
+    let mut control = None;
+    let curve = match d.kind {
+        DamperKind::Linear => DamperCurve::Linear {
+            coefficient: scale
+                * c.non_negative(
+                    "damper.coefficient",
+                    c.required("damper.coefficient", d.coefficient, "linear")?,
+                )?,
+        },
+        DamperKind::Bilinear => {
+            let v_knee = c.positive("damper.knee_velocity", d.knee_velocity.unwrap_or(0.2))?;
+            DamperCurve::Bilinear {
+                c_low: scale * c.non_negative("damper.c_low", c.required("damper.c_low", d.c_low, "bilinear")?)?,
+                c_high: scale
+                    * c.non_negative("damper.c_high", c.required("damper.c_high", d.c_high, "bilinear")?)?,
+                v_knee,
+            }
+        }
+        DamperKind::Table => {
+            let comp = d
+                .compression
+                .as_ref()
+                .ok_or_else(|| c.err("damper.compression", "is required for kind = \"table\""))?;
+            let reb = d
+                .rebound
+                .as_ref()
+                .ok_or_else(|| c.err("damper.rebound", "is required for kind = \"table\""))?;
+            DamperCurve::Table(table("damper.", comp, reb, scale, c)?)
+        }
+        DamperKind::Adjustable => {
+            let soft = d
+                .soft
+                .as_ref()
+                .ok_or_else(|| c.err("damper.soft", "is required for kind = \"adjustable\""))?;
+            let firm = d
+                .firm
+                .as_ref()
+                .ok_or_else(|| c.err("damper.firm", "is required for kind = \"adjustable\""))?;
+            let k = d
+                .control
+                .ok_or_else(|| c.err("damper.control", "is required for kind = \"adjustable\""))?;
+            for (name, v) in [("initial", k.initial), ("command", k.command)] {
+                let f = format!("damper.control.{name}");
+                c.finite(&f, v)?;
+                if !(0.0..=1.0).contains(&v) {
+                    return Err(c.err(&f, format!("must lie in [0, 1] (got {v})")));
+                }
+            }
+            control = Some(Control {
+                initial: k.initial,
+                command: k.command,
+                step_time: c.non_negative("damper.control.step_time", k.step_time)?,
+                response_time: c.positive("damper.control.response_time", k.response_time)?,
+            });
+            DamperCurve::Adjustable {
+                soft: table("damper.soft.", &soft.compression, &soft.rebound, scale, c)?,
+                firm: table("damper.firm.", &firm.compression, &firm.rebound, scale, c)?,
+            }
+        }
+    };
+    let hysteresis = match &d.hysteresis {
+        Some(h) => Some(Hysteresis {
+            time_constant: c.positive("damper.hysteresis.time_constant", h.time_constant)?,
+        }),
+        None => None,
+    };
+    let friction = match &d.friction {
+        Some(f) => Some(Friction {
+            force: c.non_negative("damper.friction.force", f.force)?,
+            smoothing_velocity: c.positive("damper.friction.smoothing_velocity", f.smoothing_velocity)?,
+        }),
+        None => None,
+    };
+    Ok(Damper {
+        curve,
+        hysteresis,
+        friction,
+        control,
+    })
+}
+
+type ExcitationPlan = (Excitation, f64, f64, Option<(f64, usize)>);
+
+fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
+    let kind = |k: ExcitationKind| match k {
+        ExcitationKind::SteppedSine => "stepped-sine",
+        ExcitationKind::Chirp => "chirp",
+        ExcitationKind::CompositeChirp => "composite-chirp",
+        ExcitationKind::PaperChirp => "paper-chirp",
+        ExcitationKind::Eusama => "eusama",
+        ExcitationKind::Iso8608 => "iso8608",
+    };
+    let k = kind(e.kind);
+    let amplitude = |default: Option<f64>| -> Result<f64> {
+        let a = match (e.amplitude, default) {
+            (Some(a), _) => a,
+            (None, Some(d)) => d,
+            (None, None) => return Err(c.err("excitation.amplitude", format!("is required for kind = \"{k}\""))),
+        };
+        c.positive("excitation.amplitude", a)
+    };
+    let measure_start = c.non_negative("excitation.measure_start", e.measure_start.unwrap_or(0.0))?;
+    Ok(match e.kind {
+        ExcitationKind::SteppedSine => {
+            let a = amplitude(None)?;
+            let f = c.positive("excitation.frequency", c.required("excitation.frequency", e.frequency, k)?)?;
+            let period = 1.0 / f;
+            let settle = match e.settle_time {
+                Some(t) => c.non_negative("excitation.settle_time", t)?,
+                None => period * c.non_negative("excitation.settle_cycles", e.settle_cycles.unwrap_or(20.0))?,
+            };
+            let measure = match e.measure_time {
+                Some(t) => c.positive("excitation.measure_time", t)?,
+                None => period * c.positive("excitation.measure_cycles", e.measure_cycles.unwrap_or(10.0))?,
+            };
+            let harmonics = e.harmonics.unwrap_or(5);
+            if harmonics == 0 {
+                return Err(c.err("excitation.harmonics", "must be at least 1"));
+            }
+            (
+                Excitation::Sine(Sine {
+                    amplitude: a,
+                    frequency: f,
+                    phase: 0.0,
+                }),
+                settle + measure,
+                settle,
+                Some((f, harmonics)),
+            )
+        }
+        ExcitationKind::Chirp => {
+            let a = amplitude(None)?;
+            let f0 = c.non_negative(
+                "excitation.start_frequency",
+                c.required("excitation.start_frequency", e.start_frequency, k)?,
+            )?;
+            let f1 = c.non_negative(
+                "excitation.end_frequency",
+                c.required("excitation.end_frequency", e.end_frequency, k)?,
+            )?;
+            let d = c.positive("excitation.duration", c.required("excitation.duration", e.duration, k)?)?;
+            let mut chirp = CompositeChirp::linear(a, f0, f1, d);
+            chirp.segments[0].taper = c.non_negative("excitation.taper", e.taper.unwrap_or(0.0))?;
+            (Excitation::Chirp(chirp), d, measure_start, None)
+        }
+        ExcitationKind::CompositeChirp => {
+            let segs = e
+                .segments
+                .as_ref()
+                .ok_or_else(|| c.err("excitation.segments", "is required for kind = \"composite-chirp\""))?;
+            if segs.is_empty() {
+                return Err(c.err("excitation.segments", "needs at least one segment"));
+            }
+            let mut out = Vec::new();
+            for (i, s) in segs.iter().enumerate() {
+                let f = |n: &str| format!("excitation.segments[{i}].{n}");
+                let start_time = c.non_negative(&f("start_time"), s.start_time)?;
+                let end_time = c.finite(&f("end_time"), s.end_time)?;
+                if end_time <= start_time {
+                    return Err(c.err(&f("end_time"), format!("must be after start_time ({start_time} s)")));
+                }
+                let taper = c.non_negative(&f("taper"), s.taper)?;
+                if 2.0 * taper > end_time - start_time {
+                    return Err(c.err(&f("taper"), "two tapers do not fit in the segment"));
+                }
+                out.push(ChirpSegment {
+                    amplitude: c.positive(&f("amplitude"), s.amplitude)?,
+                    start_time,
+                    end_time,
+                    start_frequency: c.non_negative(&f("start_frequency"), s.start_frequency)?,
+                    end_frequency: c.non_negative(&f("end_frequency"), s.end_frequency)?,
+                    taper,
+                });
+            }
+            let chirp = CompositeChirp { segments: out };
+            let d = chirp.duration();
+            (Excitation::Chirp(chirp), d, measure_start, None)
+        }
+        ExcitationKind::PaperChirp => {
+            let scale = c.positive("excitation.time_scale", e.time_scale.unwrap_or(1.0))?;
+            let chirp = CompositeChirp::paper(amplitude(None)?, scale);
+            let d = chirp.duration();
+            (Excitation::Chirp(chirp), d, measure_start, None)
+        }
+        ExcitationKind::Eusama => {
+            let d = c.positive("excitation.duration", e.duration.unwrap_or(25.0))?;
+            let chirp = CompositeChirp::eusama(amplitude(Some(0.003))?, d, e.run_down.unwrap_or(false));
+            (Excitation::Chirp(chirp), d, measure_start, None)
+        }
+        ExcitationKind::Iso8608 => {
+            let letter = e
+                .class
+                .as_deref()
+                .ok_or_else(|| c.err("excitation.class", "is required for kind = \"iso8608\" (A..H)"))?;
+            let class = RoadClass::from_letter(letter)
+                .ok_or_else(|| c.err("excitation.class", format!("unknown ISO 8608 class \"{letter}\" (A..H)")))?;
+            let speed = c.positive("excitation.speed", c.required("excitation.speed", e.speed, k)?)?;
+            let d = c.positive("excitation.duration", c.required("excitation.duration", e.duration, k)?)?;
+            let n_min = c.positive("excitation.min_spatial_frequency", e.min_spatial_frequency.unwrap_or(0.011))?;
+            let n_max = c.positive("excitation.max_spatial_frequency", e.max_spatial_frequency.unwrap_or(2.83))?;
+            if n_max <= n_min {
+                return Err(c.err(
+                    "excitation.max_spatial_frequency",
+                    format!("must exceed min_spatial_frequency ({n_min} cycles/m)"),
+                ));
+            }
+            let harmonics = e.road_harmonics.unwrap_or(300);
+            if harmonics == 0 {
+                return Err(c.err("excitation.road_harmonics", "must be at least 1"));
+            }
+            let road = RandomRoad::new(class, speed, n_min, n_max, harmonics, e.seed.unwrap_or(1));
+            (Excitation::Random(road), d, measure_start, None)
+        }
+    })
+}

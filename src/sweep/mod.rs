@@ -1,0 +1,240 @@
+//! Sweep files: parsing, checking, axes and the variants they expand to.
+//!
+//! A variant is the base file with each axis parameter set to one of its values; the file is
+//! re-read through the same typed, validated path for every variant, so any numeric key of the
+//! file (dotted, e.g. `damper.c_low`, `excitation.amplitude`) can be an axis.
+
+pub mod axis;
+pub mod build;
+pub mod locate;
+pub mod spec;
+pub mod timestep;
+
+pub use axis::Axis;
+pub use build::Plan;
+pub use spec::SweepSpec;
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// The embedded default sweep: `frfsweep run` with no file runs it.
+pub const DEFAULT_SWEEP: &str = include_str!("../../sweeps/default.toml");
+
+/// A sweep file's name and text, for error messages with lines.
+#[derive(Debug, Clone)]
+pub struct Source {
+    /// File name as given (or `<built-in default>`).
+    pub name: String,
+    /// Full text.
+    pub text: String,
+}
+
+impl Source {
+    /// An invalid-parameter error for the dotted `field`, with its line when present.
+    pub fn invalid(&self, field: &str, reason: impl Into<String>) -> Error {
+        Error::InvalidParameter {
+            file: self.name.clone(),
+            line: locate::line_of(&self.text, field),
+            field: field.to_string(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// A loaded, checked sweep file.
+#[derive(Debug, Clone)]
+pub struct SweepFile {
+    /// Where it came from.
+    pub source: Source,
+    /// The file as a TOML table (axes are applied to copies of it).
+    pub table: toml::Table,
+    /// The base spec (no axis applied).
+    pub spec: SweepSpec,
+    /// Resolved axes.
+    pub axes: Vec<Axis>,
+}
+
+impl SweepFile {
+    /// Reads and checks a sweep file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::parse(&path.display().to_string(), &text)
+    }
+
+    /// The embedded default.
+    pub fn builtin_default() -> Result<Self> {
+        Self::parse("<built-in default>", DEFAULT_SWEEP)
+    }
+
+    /// Parses and checks sweep-file text; `name` appears in messages.
+    pub fn parse(name: &str, text: &str) -> Result<Self> {
+        let source = Source {
+            name: name.to_string(),
+            text: text.to_string(),
+        };
+        let syntax = |e: toml::de::Error| Error::SpecSyntax {
+            file: name.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        };
+        let table: toml::Table = toml::from_str(text).map_err(syntax)?;
+        let spec: SweepSpec = toml::from_str(text).map_err(syntax)?;
+        let axes = axis::resolve(&spec.axis, &source)?;
+        let file = Self {
+            source,
+            table,
+            spec,
+            axes,
+        };
+        for (i, a) in file.axes.iter().enumerate() {
+            file.check_axis_parameter(i, a)?;
+        }
+        // The first and last variants must build (catches most axis-induced problems early).
+        file.plan(0)?;
+        if file.len() > 1 {
+            file.plan(file.len() - 1)?;
+        }
+        Ok(file)
+    }
+
+    /// Number of variants.
+    pub fn len(&self) -> usize {
+        axis::count(&self.axes)
+    }
+
+    /// True if there are no variants (never: a file without axes has one).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Grid shape (empty for a single variant).
+    pub fn shape(&self) -> Vec<usize> {
+        axis::shape(&self.axes)
+    }
+
+    /// Axis values of variant `index`.
+    pub fn parameters(&self, index: usize) -> Vec<f64> {
+        axis::coordinates(&self.axes, index)
+            .iter()
+            .zip(&self.axes)
+            .map(|(&c, a)| a.values[c])
+            .collect()
+    }
+
+    fn check_axis_parameter(&self, i: usize, a: &Axis) -> Result<()> {
+        let field = format!("axis[{i}].parameter");
+        let p = &a.parameter;
+        if p.starts_with("axis") || p.starts_with("outputs") || p == "name" || p == "output" {
+            return Err(self.source.invalid(&field, format!("\"{p}\" cannot be swept")));
+        }
+        let mut t = self.table.clone();
+        set_dotted(&mut t, p, a.values[0]).map_err(|why| self.source.invalid(&field, why))?;
+        toml::Value::Table(t).try_into::<SweepSpec>().map_err(|e| {
+            self.source.invalid(
+                &field,
+                format!("unknown parameter \"{p}\": setting it gives `{}`", e.message()),
+            )
+        })?;
+        Ok(())
+    }
+
+    /// The spec of variant `index` (axes applied).
+    pub fn variant_spec(&self, index: usize) -> Result<SweepSpec> {
+        if self.axes.is_empty() {
+            return Ok(self.spec.clone());
+        }
+        let mut t = self.table.clone();
+        for (a, v) in self.axes.iter().zip(self.parameters(index)) {
+            set_dotted(&mut t, &a.parameter, v).map_err(|why| Error::Other(why))?;
+        }
+        toml::Value::Table(t)
+            .try_into::<SweepSpec>()
+            .map_err(|e| Error::Other(format!("variant {index}: {}", e.message())))
+    }
+
+    /// The checked run plan of variant `index`, time step included.
+    pub fn plan(&self, index: usize) -> Result<Plan> {
+        let spec = self.variant_spec(index)?;
+        let plan = build::plan(&spec, &self.source).map_err(|e| self.in_variant(index, e))?;
+        let st = timestep::stiffest(&plan);
+        if plan.dt > st.dt_limit {
+            return Err(Error::UnstableTimeStep {
+                file: self.source.name.clone(),
+                line: locate::line_of(&self.source.text, "integration.dt"),
+                dt: plan.dt,
+                lambda: st.lambda,
+                limit: st.dt_limit,
+                margin: timestep::RK4_MARGIN,
+                what: format!(
+                    "spring {:.3e} N/m with every stop engaged, damper slope {:.0} N s/m{}",
+                    st.spring_stiffness,
+                    st.damper_slope,
+                    self.variant_note(index)
+                ),
+            });
+        }
+        Ok(plan)
+    }
+
+    fn variant_note(&self, index: usize) -> String {
+        if self.axes.is_empty() {
+            return String::new();
+        }
+        let p: Vec<String> = self
+            .axes
+            .iter()
+            .zip(self.parameters(index))
+            .map(|(a, v)| format!("{} = {v}", a.parameter))
+            .collect();
+        format!(", variant {index}: {}", p.join(", "))
+    }
+
+    fn in_variant(&self, index: usize, e: Error) -> Error {
+        match e {
+            Error::InvalidParameter {
+                file,
+                line,
+                field,
+                reason,
+            } if !self.axes.is_empty() => Error::InvalidParameter {
+                file,
+                line,
+                field,
+                reason: format!("{reason}{}", self.variant_note(index)),
+            },
+            e => e,
+        }
+    }
+}
+
+/// Keys whose values are whole numbers in the format.
+const INTEGER_KEYS: [&str; 4] = ["harmonics", "seed", "road_harmonics", "bins"];
+
+/// Sets the dotted key `path` of `t` to `v` (an integer where the file has an integer there and
+/// `v` is whole), creating missing tables.
+pub fn set_dotted(t: &mut toml::Table, path: &str, v: f64) -> std::result::Result<(), String> {
+    let mut parts: Vec<&str> = path.split('.').collect();
+    let last = parts.pop().ok_or("empty parameter name")?;
+    let mut cur = t;
+    for p in parts {
+        let entry = cur
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        cur = match entry {
+            toml::Value::Table(t) => t,
+            _ => return Err(format!("\"{path}\": `{p}` is not a table")),
+        };
+    }
+    let new = match cur.get(last) {
+        Some(toml::Value::Integer(_)) if v.fract() == 0.0 => toml::Value::Integer(v as i64),
+        None if v.fract() == 0.0 && INTEGER_KEYS.contains(&last) => toml::Value::Integer(v as i64),
+        Some(toml::Value::Integer(_)) | Some(toml::Value::Float(_)) | None => toml::Value::Float(v),
+        Some(other) => {
+            return Err(format!(
+                "\"{path}\" is a {} in the file, not a number",
+                other.type_str()
+            ))
+        }
+    };
+    cur.insert(last.to_string(), new);
+    Ok(())
+}
