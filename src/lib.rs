@@ -1,6 +1,7 @@
 //! frfsweep: quarter-car suspension variants simulated in bulk and turned into
 //! frequency response functions.
 //!
+//! - [`analytic`]: the exact FRF of the linear quarter car (state space and the paper's eq. 6).
 //! - [`model`]: the physics (spring, damper, tire, equations of motion, static equilibrium).
 //! - [`excitation`]: road inputs (sine, chirps, EUSAMA, ISO 8608).
 //! - [`engine`]: integration (RK4 over batches of variants).
@@ -8,10 +9,12 @@
 //! - [`sweep`]: sweep files, variants and their expansion.
 //! - [`output`]: run directories, `.npy`, CSV and manifests, written atomically.
 
+pub mod analytic;
 pub mod engine;
 pub mod error;
 pub mod excitation;
 pub mod model;
 pub mod observe;
+pub mod sweep;
 
 pub use error::{Error, Result};

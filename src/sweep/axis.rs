@@ -21,7 +21,10 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
     for (i, a) in axes.iter().enumerate() {
         let field = |f: &str| format!("axis[{i}].{f}");
         if out.iter().any(|o| o.parameter == a.parameter) {
-            return Err(src.invalid(&field("parameter"), format!("\"{}\" is swept twice", a.parameter)));
+            return Err(src.invalid(
+                &field("parameter"),
+                format!("\"{}\" is swept twice", a.parameter),
+            ));
         }
         let given = [a.range.is_some(), a.log_range.is_some(), a.values.is_some()]
             .iter()
@@ -30,7 +33,10 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
         if given != 1 {
             return Err(src.invalid(
                 &field("parameter"),
-                format!("axis \"{}\" needs exactly one of range, log_range, values (has {given})", a.parameter),
+                format!(
+                    "axis \"{}\" needs exactly one of range, log_range, values (has {given})",
+                    a.parameter
+                ),
             ));
         }
         let values = if let Some(r) = &a.range {
@@ -38,11 +44,17 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
             linspace(r.from, r.to, r.steps)
         } else if let Some(r) = &a.log_range {
             check_range(r, &field("log_range"), src, true)?;
-            linspace(r.from.ln(), r.to.ln(), r.steps).into_iter().map(f64::exp).collect()
+            linspace(r.from.ln(), r.to.ln(), r.steps)
+                .into_iter()
+                .map(f64::exp)
+                .collect()
         } else {
             let v = a.values.clone().unwrap_or_default();
             if v.is_empty() {
-                return Err(src.invalid(&field("values"), "is empty: an axis needs at least one value"));
+                return Err(src.invalid(
+                    &field("values"),
+                    "is empty: an axis needs at least one value",
+                ));
             }
             if let Some(j) = v.iter().position(|x| !x.is_finite()) {
                 return Err(src.invalid(&field("values"), format!("value {j} is not finite")));
@@ -67,7 +79,10 @@ fn check_range(r: &super::spec::RangeSpec, field: &str, src: &Source, log: bool)
     if log && (r.from <= 0.0 || r.to <= 0.0) {
         return Err(src.invalid(
             field,
-            format!("a log range needs positive ends (from {}, to {})", r.from, r.to),
+            format!(
+                "a log range needs positive ends (from {}, to {})",
+                r.from, r.to
+            ),
         ));
     }
     Ok(())

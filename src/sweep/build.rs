@@ -170,7 +170,10 @@ pub fn plan(spec: &SweepSpec, src: &Source) -> Result<Plan> {
             c.finite("outputs.histogram.min", h.min)?;
             c.finite("outputs.histogram.max", h.max)?;
             if h.max <= h.min {
-                return Err(c.err("outputs.histogram.max", format!("must exceed min ({} m)", h.min)));
+                return Err(c.err(
+                    "outputs.histogram.max",
+                    format!("must exceed min ({} m)", h.min),
+                ));
             }
             Some((h.bins, h.min, h.max))
         }
@@ -213,7 +216,8 @@ fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
     let scale = c.positive("spring.scale", s.scale)?;
     let curve = match s.kind {
         SpringKind::Linear => SpringCurve::Linear {
-            rate: scale * c.positive("spring.rate", c.required("spring.rate", s.rate, "linear")?)?,
+            rate: scale
+                * c.positive("spring.rate", c.required("spring.rate", s.rate, "linear")?)?,
         },
         SpringKind::Table => {
             let x = s
@@ -231,7 +235,10 @@ fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
                     "must strictly increase with compression (a flat segment has no equilibrium)",
                 ));
             }
-            SpringCurve::Table(PiecewiseLinear::new(x.clone(), f.iter().map(|v| v * scale).collect()))
+            SpringCurve::Table(PiecewiseLinear::new(
+                x.clone(),
+                f.iter().map(|v| v * scale).collect(),
+            ))
         }
     };
     let bump_stop = match &s.bump_stop {
@@ -285,12 +292,21 @@ fn branch(field: &str, b: &DamperBranch, c: &Checker) -> Result<()> {
         ));
     }
     if b.force[0] < 0.0 {
-        return Err(c.err(&format!("{field}.force"), "forces are magnitudes: must not be negative"));
+        return Err(c.err(
+            &format!("{field}.force"),
+            "forces are magnitudes: must not be negative",
+        ));
     }
     Ok(())
 }
 
-fn table(field: &str, comp: &DamperBranch, reb: &DamperBranch, scale: f64, c: &Checker) -> Result<PiecewiseLinear<f64>> {
+fn table(
+    field: &str,
+    comp: &DamperBranch,
+    reb: &DamperBranch,
+    scale: f64,
+    c: &Checker,
+) -> Result<PiecewiseLinear<f64>> {
     branch(&format!("{field}compression"), comp, c)?;
     branch(&format!("{field}rebound"), reb, c)?;
     Ok(signed_table(&comp.velocity, &comp.force, &reb.velocity, &reb.force).scaled(scale))
@@ -310,9 +326,16 @@ fn damper(d: &DamperSpec, c: &Checker) -> Result<Damper<f64>> {
         DamperKind::Bilinear => {
             let v_knee = c.positive("damper.knee_velocity", d.knee_velocity.unwrap_or(0.2))?;
             DamperCurve::Bilinear {
-                c_low: scale * c.non_negative("damper.c_low", c.required("damper.c_low", d.c_low, "bilinear")?)?,
+                c_low: scale
+                    * c.non_negative(
+                        "damper.c_low",
+                        c.required("damper.c_low", d.c_low, "bilinear")?,
+                    )?,
                 c_high: scale
-                    * c.non_negative("damper.c_high", c.required("damper.c_high", d.c_high, "bilinear")?)?,
+                    * c.non_negative(
+                        "damper.c_high",
+                        c.required("damper.c_high", d.c_high, "bilinear")?,
+                    )?,
                 v_knee,
             }
         }
@@ -367,7 +390,8 @@ fn damper(d: &DamperSpec, c: &Checker) -> Result<Damper<f64>> {
     let friction = match &d.friction {
         Some(f) => Some(Friction {
             force: c.non_negative("damper.friction.force", f.force)?,
-            smoothing_velocity: c.positive("damper.friction.smoothing_velocity", f.smoothing_velocity)?,
+            smoothing_velocity: c
+                .positive("damper.friction.smoothing_velocity", f.smoothing_velocity)?,
         }),
         None => None,
     };
@@ -395,23 +419,44 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
         let a = match (e.amplitude, default) {
             (Some(a), _) => a,
             (None, Some(d)) => d,
-            (None, None) => return Err(c.err("excitation.amplitude", format!("is required for kind = \"{k}\""))),
+            (None, None) => {
+                return Err(c.err(
+                    "excitation.amplitude",
+                    format!("is required for kind = \"{k}\""),
+                ))
+            }
         };
         c.positive("excitation.amplitude", a)
     };
-    let measure_start = c.non_negative("excitation.measure_start", e.measure_start.unwrap_or(0.0))?;
+    let measure_start =
+        c.non_negative("excitation.measure_start", e.measure_start.unwrap_or(0.0))?;
     Ok(match e.kind {
         ExcitationKind::SteppedSine => {
             let a = amplitude(None)?;
-            let f = c.positive("excitation.frequency", c.required("excitation.frequency", e.frequency, k)?)?;
+            let f = c.positive(
+                "excitation.frequency",
+                c.required("excitation.frequency", e.frequency, k)?,
+            )?;
             let period = 1.0 / f;
             let settle = match e.settle_time {
                 Some(t) => c.non_negative("excitation.settle_time", t)?,
-                None => period * c.non_negative("excitation.settle_cycles", e.settle_cycles.unwrap_or(20.0))?,
+                None => {
+                    period
+                        * c.non_negative(
+                            "excitation.settle_cycles",
+                            e.settle_cycles.unwrap_or(20.0),
+                        )?
+                }
             };
             let measure = match e.measure_time {
                 Some(t) => c.positive("excitation.measure_time", t)?,
-                None => period * c.positive("excitation.measure_cycles", e.measure_cycles.unwrap_or(10.0))?,
+                None => {
+                    period
+                        * c.positive(
+                            "excitation.measure_cycles",
+                            e.measure_cycles.unwrap_or(10.0),
+                        )?
+                }
             };
             let harmonics = e.harmonics.unwrap_or(5);
             if harmonics == 0 {
@@ -438,16 +483,21 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
                 "excitation.end_frequency",
                 c.required("excitation.end_frequency", e.end_frequency, k)?,
             )?;
-            let d = c.positive("excitation.duration", c.required("excitation.duration", e.duration, k)?)?;
+            let d = c.positive(
+                "excitation.duration",
+                c.required("excitation.duration", e.duration, k)?,
+            )?;
             let mut chirp = CompositeChirp::linear(a, f0, f1, d);
             chirp.segments[0].taper = c.non_negative("excitation.taper", e.taper.unwrap_or(0.0))?;
             (Excitation::Chirp(chirp), d, measure_start, None)
         }
         ExcitationKind::CompositeChirp => {
-            let segs = e
-                .segments
-                .as_ref()
-                .ok_or_else(|| c.err("excitation.segments", "is required for kind = \"composite-chirp\""))?;
+            let segs = e.segments.as_ref().ok_or_else(|| {
+                c.err(
+                    "excitation.segments",
+                    "is required for kind = \"composite-chirp\"",
+                )
+            })?;
             if segs.is_empty() {
                 return Err(c.err("excitation.segments", "needs at least one segment"));
             }
@@ -457,7 +507,10 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
                 let start_time = c.non_negative(&f("start_time"), s.start_time)?;
                 let end_time = c.finite(&f("end_time"), s.end_time)?;
                 if end_time <= start_time {
-                    return Err(c.err(&f("end_time"), format!("must be after start_time ({start_time} s)")));
+                    return Err(c.err(
+                        &f("end_time"),
+                        format!("must be after start_time ({start_time} s)"),
+                    ));
                 }
                 let taper = c.non_negative(&f("taper"), s.taper)?;
                 if 2.0 * taper > end_time - start_time {
@@ -484,20 +537,39 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
         }
         ExcitationKind::Eusama => {
             let d = c.positive("excitation.duration", e.duration.unwrap_or(25.0))?;
-            let chirp = CompositeChirp::eusama(amplitude(Some(0.003))?, d, e.run_down.unwrap_or(false));
+            let chirp =
+                CompositeChirp::eusama(amplitude(Some(0.003))?, d, e.run_down.unwrap_or(false));
             (Excitation::Chirp(chirp), d, measure_start, None)
         }
         ExcitationKind::Iso8608 => {
-            let letter = e
-                .class
-                .as_deref()
-                .ok_or_else(|| c.err("excitation.class", "is required for kind = \"iso8608\" (A..H)"))?;
-            let class = RoadClass::from_letter(letter)
-                .ok_or_else(|| c.err("excitation.class", format!("unknown ISO 8608 class \"{letter}\" (A..H)")))?;
-            let speed = c.positive("excitation.speed", c.required("excitation.speed", e.speed, k)?)?;
-            let d = c.positive("excitation.duration", c.required("excitation.duration", e.duration, k)?)?;
-            let n_min = c.positive("excitation.min_spatial_frequency", e.min_spatial_frequency.unwrap_or(0.011))?;
-            let n_max = c.positive("excitation.max_spatial_frequency", e.max_spatial_frequency.unwrap_or(2.83))?;
+            let letter = e.class.as_deref().ok_or_else(|| {
+                c.err(
+                    "excitation.class",
+                    "is required for kind = \"iso8608\" (A..H)",
+                )
+            })?;
+            let class = RoadClass::from_letter(letter).ok_or_else(|| {
+                c.err(
+                    "excitation.class",
+                    format!("unknown ISO 8608 class \"{letter}\" (A..H)"),
+                )
+            })?;
+            let speed = c.positive(
+                "excitation.speed",
+                c.required("excitation.speed", e.speed, k)?,
+            )?;
+            let d = c.positive(
+                "excitation.duration",
+                c.required("excitation.duration", e.duration, k)?,
+            )?;
+            let n_min = c.positive(
+                "excitation.min_spatial_frequency",
+                e.min_spatial_frequency.unwrap_or(0.011),
+            )?;
+            let n_max = c.positive(
+                "excitation.max_spatial_frequency",
+                e.max_spatial_frequency.unwrap_or(2.83),
+            )?;
             if n_max <= n_min {
                 return Err(c.err(
                     "excitation.max_spatial_frequency",

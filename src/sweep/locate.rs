@@ -12,10 +12,15 @@ pub fn line_of(src: &str, path: &str) -> Option<usize> {
     let mut parts = path.split('.').peekable();
     while let Some(part) = parts.next() {
         let (name, index) = match part.find('[') {
-            Some(i) => (&part[..i], part[i + 1..].trim_end_matches(']').parse::<usize>().ok()),
+            Some(i) => (
+                &part[..i],
+                part[i + 1..].trim_end_matches(']').parse::<usize>().ok(),
+            ),
             None => (part, None),
         };
-        let (key, value) = table.iter().find(|(k, _)| k.get_ref().as_ref() == name)?;
+        let Some((key, value)) = table.iter().find(|(k, _)| k.get_ref().as_ref() == name) else {
+            break;
+        };
         best = Some(key.span().start);
         let mut v = value;
         if let (Some(i), DeValue::Array(a)) = (index, v.get_ref()) {

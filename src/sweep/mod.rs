@@ -124,14 +124,19 @@ impl SweepFile {
         let field = format!("axis[{i}].parameter");
         let p = &a.parameter;
         if p.starts_with("axis") || p.starts_with("outputs") || p == "name" || p == "output" {
-            return Err(self.source.invalid(&field, format!("\"{p}\" cannot be swept")));
+            return Err(self
+                .source
+                .invalid(&field, format!("\"{p}\" cannot be swept")));
         }
         let mut t = self.table.clone();
         set_dotted(&mut t, p, a.values[0]).map_err(|why| self.source.invalid(&field, why))?;
         toml::Value::Table(t).try_into::<SweepSpec>().map_err(|e| {
             self.source.invalid(
                 &field,
-                format!("unknown parameter \"{p}\": setting it gives `{}`", e.message()),
+                format!(
+                    "unknown parameter \"{p}\": setting it gives `{}`",
+                    e.message()
+                ),
             )
         })?;
         Ok(())
