@@ -15,6 +15,8 @@ pub mod error;
 pub mod excitation;
 pub mod model;
 pub mod observe;
+pub mod output;
+pub mod run;
 pub mod sweep;
 
 pub use error::{Error, Result};

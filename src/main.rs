@@ -1,1 +1,119 @@
-fn main() {}
+//! The `frfsweep` command line: parse arguments, call the library, report.
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use frfsweep::run::{self, RunOptions};
+use frfsweep::sweep::{timestep, SweepFile};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "frfsweep", version, about = "Quarter-car suspension variants in bulk, turned into frequency response functions")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a sweep file (the embedded default sweep when no file is given).
+    Run {
+        /// Sweep file (TOML).
+        file: Option<PathBuf>,
+        /// Output directory (overrides the file's `output`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
+        /// Variants per batch (memory grows with it).
+        #[arg(long, default_value_t = 4096)]
+        batch_size: usize,
+    },
+    /// Validate a sweep file and print what a run would take, without running it.
+    Check {
+        /// Sweep file (TOML); the embedded default when omitted.
+        file: Option<PathBuf>,
+    },
+    /// Print the embedded default sweep file (a starting point to copy).
+    Default,
+}
+
+fn load(file: &Option<PathBuf>) -> Result<SweepFile> {
+    Ok(match file {
+        Some(p) => SweepFile::load(p)?,
+        None => SweepFile::builtin_default()?,
+    })
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run {
+            file,
+            out,
+            quiet,
+            batch_size,
+        } => {
+            let f = load(&file)?;
+            let opts = RunOptions {
+                out,
+                quiet,
+                batch_size,
+            };
+            let s = run::run(&f, &opts).with_context(|| format!("running {}", f.source.name))?;
+            if !quiet {
+                eprintln!(
+                    "{} variants ({} diverged), {:.3e} variant-steps in {:.2} s ({:.3e} variant-steps/s); wrote {}",
+                    s.variants,
+                    s.diverged,
+                    s.variant_steps as f64,
+                    s.integrate_seconds,
+                    s.variant_steps as f64 / s.integrate_seconds.max(1e-9),
+                    s.out_dir.display()
+                );
+            }
+        }
+        Command::Check { file } => {
+            let f = load(&file)?;
+            let plans = run::plans(&f)?;
+            let steps: u64 = plans.iter().map(|p| p.steps).sum();
+            let p0 = &plans[0];
+            let eq = p0.car.system()?.equilibrium;
+            let st = timestep::stiffest(p0);
+            println!("{}: ok", f.source.name);
+            println!("  variants        {} (grid {:?})", f.len(), f.shape());
+            for a in &f.axes {
+                println!(
+                    "  axis            {} : {} values, {} .. {}",
+                    a.parameter,
+                    a.values.len(),
+                    a.values[0],
+                    a.values[a.values.len() - 1]
+                );
+            }
+            println!("  RK4 steps       {steps} in all ({:.3e}), {} .. {} per variant", steps as f64,
+                plans.iter().map(|p| p.steps).min().unwrap_or(0),
+                plans.iter().map(|p| p.steps).max().unwrap_or(0));
+            println!("  time step       {} s; stable below {:.3e} s (|lambda|max {:.1} rad/s)", p0.dt, st.dt_limit, st.lambda);
+            println!(
+                "  static          spring compression {:.4} m, tire deflection {:.4} m, wheel load {:.1} N{}",
+                eq.spring_compression,
+                eq.tire_deflection,
+                eq.wheel_load,
+                if eq.on_bump_stop { " (ON THE BUMP STOP at rest)" } else { "" }
+            );
+            if let Some(b) = p0.car.spring.bump_stop {
+                println!("  bump stop       {:.4} m of travel above static", b.gap - eq.spring_compression);
+            }
+            let batch = RunOptions::default().batch_size;
+            let mem = frfsweep::run::memory_estimate(&f, &plans, batch);
+            println!(
+                "  memory          about {:.1} MiB (batches of {} variants)",
+                mem as f64 / (1 << 20) as f64,
+                batch.min(f.len())
+            );
+        }
+        Command::Default => print!("{}", frfsweep::sweep::DEFAULT_SWEEP),
+    }
+    Ok(())
+}

@@ -292,10 +292,12 @@ pub struct ExcitationSpec {
     /// Measurement window in periods (sine), default 10.
     #[serde(default)]
     pub measure_cycles: Option<f64>,
-    /// Settling time (s); overrides `settle_cycles`.
+    /// Minimum settling time (s), default 0: settling lasts the longer of this and
+    /// `settle_cycles` periods.
     #[serde(default)]
     pub settle_time: Option<f64>,
-    /// Measurement time (s); overrides `measure_cycles`.
+    /// Minimum measurement time (s), default 0: the window is the longer of this and
+    /// `measure_cycles` periods.
     #[serde(default)]
     pub measure_time: Option<f64>,
     /// Harmonics fitted for THD (sine), default 5.

@@ -1,0 +1,30 @@
+//! NumPy `.npy` arrays (little-endian f64, C order), loadable with `numpy.load`.
+
+use super::atomic::write_atomic;
+use npyz::WriterBuilder;
+use crate::error::Result;
+use std::path::Path;
+
+/// Writes `data` with `shape` (C order, last axis fastest) to `path` atomically.
+pub fn write_f64(path: &Path, shape: &[usize], data: &[f64]) -> Result<()> {
+    debug_assert_eq!(shape.iter().product::<usize>(), data.len());
+    let shape: Vec<u64> = shape.iter().map(|&n| n as u64).collect();
+    write_atomic(path, |w| {
+        let mut out = npyz::WriteOptions::<f64>::new()
+            .default_dtype()
+            .shape(&shape)
+            .writer(w)
+            .begin_nd()?;
+        out.extend(data.iter().copied())?;
+        out.finish()
+    })
+}
+
+/// Reads a `.npy` of f64 (any shape): its shape and data in C order.
+pub fn read_f64(path: &Path) -> Result<(Vec<usize>, Vec<f64>)> {
+    let bytes = std::fs::read(path).map_err(|e| crate::Error::io(path, e))?;
+    let npy = npyz::NpyFile::new(&bytes[..]).map_err(|e| crate::Error::io(path, e))?;
+    let shape = npy.shape().iter().map(|&n| n as usize).collect();
+    let data = npy.into_vec::<f64>().map_err(|e| crate::Error::io(path, e))?;
+    Ok((shape, data))
+}

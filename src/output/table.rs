@@ -1,0 +1,32 @@
+//! Long-format CSV tables: a header and rows of numbers (and optional text columns).
+
+use super::atomic::write_atomic;
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// Writes a CSV with `header` and numeric `rows` atomically. Numbers are written with Rust's
+/// shortest round-trip formatting (no precision lost); NaN is written as `nan`.
+pub fn write_csv(path: &Path, header: &[String], rows: impl IntoIterator<Item = Vec<f64>>) -> Result<()> {
+    write_atomic(path, |w| {
+        let mut out = csv::Writer::from_writer(w);
+        let io = |e: csv::Error| std::io::Error::other(e.to_string());
+        out.write_record(header).map_err(io)?;
+        for row in rows {
+            out.write_record(row.iter().map(|v| format_number(*v))).map_err(io)?;
+        }
+        out.flush()
+    })
+    .map_err(|e| match e {
+        Error::Io { path, source } => Error::Io { path, source },
+        e => e,
+    })
+}
+
+/// Number formatting for CSV cells.
+pub fn format_number(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else {
+        format!("{v}")
+    }
+}

@@ -1,0 +1,173 @@
+//! The run directory: `.npy` arrays shaped like the variant grid, `variants.csv` in long format,
+//! recorded histories, and `manifest.json` last.
+
+use super::SweepResults;
+use crate::error::{Error, Result};
+use crate::output::{npy, write_csv, write_string};
+use crate::sweep::SweepFile;
+use serde_json::json;
+use std::path::Path;
+use std::time::{Instant, SystemTime};
+
+/// Creates `dir` and removes a manifest left by an earlier run, so that a run that dies before
+/// it finishes never leaves a directory that looks complete.
+pub fn prepare(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let m = dir.join("manifest.json");
+    if m.exists() {
+        std::fs::remove_file(&m).map_err(|e| Error::io(&m, e))?;
+    }
+    Ok(())
+}
+
+/// FNV-1a 64-bit hash (hex) of a text: identifies the spec a run came from.
+pub fn spec_hash(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+fn safe(name: &str) -> String {
+    name.chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == '-' { c } else { '_' })
+        .collect()
+}
+
+/// Writes every array and table, then the manifest.
+pub fn write(dir: &Path, file: &SweepFile, res: &SweepResults, started: SystemTime, t0: Instant) -> Result<()> {
+    let shape = if file.axes.is_empty() { vec![1] } else { file.shape() };
+    let n = res.variants.len();
+    let mut files: Vec<String> = Vec::new();
+    let formats = &file.spec.outputs.formats;
+    let npy_on = formats.iter().any(|f| f == "npy");
+    let csv_on = formats.iter().any(|f| f == "csv");
+    let mut put = |name: String, shape: &[usize], data: Vec<f64>| -> Result<()> {
+        if npy_on {
+            npy::write_f64(&dir.join(&name), shape, &data)?;
+            files.push(name);
+        }
+        Ok(())
+    };
+    for a in &file.axes {
+        put(format!("axis_{}.npy", safe(&a.parameter)), &[a.values.len()], a.values.clone())?;
+    }
+    let has_frf = res.variants.first().map(|v| !v.frf.is_empty()).unwrap_or(false);
+    for (k, r) in res.responses.iter().enumerate() {
+        let col = |f: &dyn Fn(&super::VariantMetrics) -> f64| -> Vec<f64> { res.variants.iter().map(f).collect() };
+        if has_frf {
+            put(format!("gain_{}.npy", r.name()), &shape, col(&|v| v.frf[k].norm()))?;
+            put(format!("phase_{}.npy", r.name()), &shape, col(&|v| v.frf[k].arg()))?;
+            put(format!("thd_{}.npy", r.name()), &shape, col(&|v| v.thd[k]))?;
+        }
+        put(format!("peak_{}.npy", r.name()), &shape, col(&|v| v.peak[k]))?;
+        put(format!("rms_{}.npy", r.name()), &shape, col(&|v| v.rms[k]))?;
+    }
+    let col = |f: &dyn Fn(&super::VariantMetrics) -> f64| -> Vec<f64> { res.variants.iter().map(f).collect() };
+    put("lift_off_fraction.npy".into(), &shape, col(&|v| v.lift_off_fraction))?;
+    put("bump_stop_fraction.npy".into(), &shape, col(&|v| v.bump_stop_fraction))?;
+    put("diverged_at.npy".into(), &shape, col(&|v| v.diverged_at))?;
+    if let Some(edges) = &res.histogram_edges {
+        let bins = edges.len() - 1;
+        let w = edges[1] - edges[0];
+        let mut data = Vec::with_capacity(n * bins);
+        for v in &res.variants {
+            let c = v.histogram.as_ref().expect("histogram on for all variants");
+            let sum: u64 = c.iter().sum::<u64>().max(1);
+            data.extend(c.iter().map(|&x| x as f64 / (sum as f64 * w)));
+        }
+        let mut hshape = shape.clone();
+        hshape.push(bins);
+        put("deflection_pdf.npy".into(), &hshape, data)?;
+        put("deflection_bin_edges.npy".into(), &[edges.len()], edges.clone())?;
+    }
+    // Long-format table: one row per variant.
+    if csv_on {
+        let mut header: Vec<String> = vec!["variant".into()];
+        header.extend(file.axes.iter().map(|a| a.parameter.clone()));
+        for r in &res.responses {
+            if has_frf {
+                header.push(format!("gain_{}", r.name()));
+                header.push(format!("phase_{}", r.name()));
+                header.push(format!("thd_{}", r.name()));
+            }
+            header.push(format!("peak_{}", r.name()));
+            header.push(format!("rms_{}", r.name()));
+        }
+        header.extend(["lift_off_fraction", "bump_stop_fraction", "diverged_at", "steps"].map(String::from));
+        let rows = res.variants.iter().enumerate().map(|(i, v)| {
+            let mut row = vec![i as f64];
+            row.extend(file.parameters(i));
+            for k in 0..res.responses.len() {
+                if has_frf {
+                    row.push(v.frf[k].norm());
+                    row.push(v.frf[k].arg());
+                    row.push(v.thd[k]);
+                }
+                row.push(v.peak[k]);
+                row.push(v.rms[k]);
+            }
+            row.extend([v.lift_off_fraction, v.bump_stop_fraction, v.diverged_at, v.steps as f64]);
+            row
+        });
+        write_csv(&dir.join("variants.csv"), &header, rows)?;
+        files.push("variants.csv".into());
+    }
+    for (i, v) in res.variants.iter().enumerate() {
+        if let Some(h) = &v.history {
+            let mut header = vec!["t".to_string(), "road_displacement".to_string()];
+            header.extend(crate::model::Response::ALL.iter().map(|r| r.name().to_string()));
+            let rows = h.iter().map(|s| {
+                let mut row = vec![s.t, s.road];
+                row.extend(s.values);
+                row
+            });
+            let name = format!("history_{i}.csv");
+            write_csv(&dir.join(&name), &header, rows)?;
+            files.push(name);
+        }
+    }
+    let ended = SystemTime::now();
+    let steps: u64 = res.variants.iter().map(|v| v.steps).sum();
+    let diverged: Vec<usize> = res
+        .variants
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| !v.diverged_at.is_nan())
+        .map(|(i, _)| i)
+        .collect();
+    let eq = file.plan(0)?.car.system()?.equilibrium;
+    let manifest = json!({
+        "status": "complete",
+        "name": file.spec.name,
+        "spec_file": file.source.name,
+        "spec_hash": spec_hash(&file.source.text),
+        "spec": file.spec,
+        "spec_text": file.source.text,
+        "crate_version": env!("CARGO_PKG_VERSION"),
+        "engine": res.engine,
+        "started": humantime::format_rfc3339_seconds(started).to_string(),
+        "ended": humantime::format_rfc3339_seconds(ended).to_string(),
+        "integrate_seconds": res.integrate_seconds,
+        "total_seconds": t0.elapsed().as_secs_f64(),
+        "variants": n,
+        "shape": shape,
+        "axes": file.axes,
+        "index_order": "C order over the axes as listed: the last axis varies fastest",
+        "responses": res.responses.iter().map(|r| json!({"name": r.name(), "unit": r.unit(), "frf_unit": r.frf_unit()})).collect::<Vec<_>>(),
+        "variant_steps": steps,
+        "variant_steps_per_second": steps as f64 / res.integrate_seconds.max(1e-9),
+        "diverged_variants": diverged,
+        "equilibrium_variant_0": eq,
+        "conventions": {
+            "suspension_deflection": "z_m - z_M, compression positive (the paper's z_M - z_m has the opposite sign)",
+            "phase": "rad, response relative to road displacement, in (-pi, pi]",
+            "tire_force": "dynamic part of the contact force, N; total = static load + dynamic, never negative with lift-off",
+        },
+        "files": files,
+    });
+    let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Other(e.to_string()))?;
+    write_string(&dir.join("manifest.json"), &text)
+}
