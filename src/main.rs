@@ -7,7 +7,11 @@ use frfsweep::sweep::{timestep, SweepFile};
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "frfsweep", version, about = "Quarter-car suspension variants in bulk, turned into frequency response functions")]
+#[command(
+    name = "frfsweep",
+    version,
+    about = "Quarter-car suspension variants in bulk, turned into frequency response functions"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -91,10 +95,16 @@ fn main() -> Result<()> {
                     a.values[a.values.len() - 1]
                 );
             }
-            println!("  RK4 steps       {steps} in all ({:.3e}), {} .. {} per variant", steps as f64,
+            println!(
+                "  RK4 steps       {steps} in all ({:.3e}), {} .. {} per variant",
+                steps as f64,
                 plans.iter().map(|p| p.steps).min().unwrap_or(0),
-                plans.iter().map(|p| p.steps).max().unwrap_or(0));
-            println!("  time step       {} s; stable below {:.3e} s (|lambda|max {:.1} rad/s)", p0.dt, st.dt_limit, st.lambda);
+                plans.iter().map(|p| p.steps).max().unwrap_or(0)
+            );
+            println!(
+                "  time step       {} s; stable below {:.3e} s (|lambda|max {:.1} rad/s)",
+                p0.dt, st.dt_limit, st.lambda
+            );
             println!(
                 "  static          spring compression {:.4} m, tire deflection {:.4} m, wheel load {:.1} N{}",
                 eq.spring_compression,
@@ -103,7 +113,10 @@ fn main() -> Result<()> {
                 if eq.on_bump_stop { " (ON THE BUMP STOP at rest)" } else { "" }
             );
             if let Some(b) = p0.car.spring.bump_stop {
-                println!("  bump stop       {:.4} m of travel above static", b.gap - eq.spring_compression);
+                println!(
+                    "  bump stop       {:.4} m of travel above static",
+                    b.gap - eq.spring_compression
+                );
             }
             let batch = RunOptions::default().batch_size;
             let mem = frfsweep::run::memory_estimate(&f, &plans, batch);

@@ -1,8 +1,8 @@
 //! NumPy `.npy` arrays (little-endian f64, C order), loadable with `numpy.load`.
 
 use super::atomic::write_atomic;
-use npyz::WriterBuilder;
 use crate::error::Result;
+use npyz::WriterBuilder;
 use std::path::Path;
 
 /// Writes `data` with `shape` (C order, last axis fastest) to `path` atomically.
@@ -25,6 +25,8 @@ pub fn read_f64(path: &Path) -> Result<(Vec<usize>, Vec<f64>)> {
     let bytes = std::fs::read(path).map_err(|e| crate::Error::io(path, e))?;
     let npy = npyz::NpyFile::new(&bytes[..]).map_err(|e| crate::Error::io(path, e))?;
     let shape = npy.shape().iter().map(|&n| n as usize).collect();
-    let data = npy.into_vec::<f64>().map_err(|e| crate::Error::io(path, e))?;
+    let data = npy
+        .into_vec::<f64>()
+        .map_err(|e| crate::Error::io(path, e))?;
     Ok((shape, data))
 }

@@ -6,13 +6,18 @@ use std::path::Path;
 
 /// Writes a CSV with `header` and numeric `rows` atomically. Numbers are written with Rust's
 /// shortest round-trip formatting (no precision lost); NaN is written as `nan`.
-pub fn write_csv(path: &Path, header: &[String], rows: impl IntoIterator<Item = Vec<f64>>) -> Result<()> {
+pub fn write_csv(
+    path: &Path,
+    header: &[String],
+    rows: impl IntoIterator<Item = Vec<f64>>,
+) -> Result<()> {
     write_atomic(path, |w| {
         let mut out = csv::Writer::from_writer(w);
         let io = |e: csv::Error| std::io::Error::other(e.to_string());
         out.write_record(header).map_err(io)?;
         for row in rows {
-            out.write_record(row.iter().map(|v| format_number(*v))).map_err(io)?;
+            out.write_record(row.iter().map(|v| format_number(*v)))
+                .map_err(io)?;
         }
         out.flush()
     })

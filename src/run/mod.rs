@@ -77,7 +77,10 @@ pub fn out_dir(file: &SweepFile, opts: &RunOptions) -> PathBuf {
 
 /// Builds every variant's plan (checked), in index order.
 pub fn plans(file: &SweepFile) -> Result<Vec<Plan>> {
-    (0..file.len()).into_par_iter().map(|i| file.plan(i)).collect()
+    (0..file.len())
+        .into_par_iter()
+        .map(|i| file.plan(i))
+        .collect()
 }
 
 /// Integrates every variant of `file` on the CPU engine, batch by batch.
@@ -85,7 +88,8 @@ pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
     let plans = plans(file)?;
     let engine = CpuEngine::new(plans[0].precision);
     let responses = plans[0].responses.clone();
-    let record: std::collections::HashSet<usize> = file.spec.outputs.record.iter().copied().collect();
+    let record: std::collections::HashSet<usize> =
+        file.spec.outputs.record.iter().copied().collect();
     let mut variants = Vec::with_capacity(plans.len());
     let start = Instant::now();
     let batch = opts.batch_size.max(1);
@@ -112,9 +116,9 @@ pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
             );
         }
     }
-    let histogram_edges = plans[0].histogram.map(|(n, lo, hi)| {
-        crate::observe::Histogram::new(n, lo, hi).edges()
-    });
+    let histogram_edges = plans[0]
+        .histogram
+        .map(|(n, lo, hi)| crate::observe::Histogram::new(n, lo, hi).edges());
     Ok(SweepResults {
         responses,
         variants,
@@ -134,7 +138,11 @@ pub fn run(file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
     let summary = RunSummary {
         out_dir: dir.clone(),
         variants: res.variants.len(),
-        diverged: res.variants.iter().filter(|v| !v.diverged_at.is_nan()).count(),
+        diverged: res
+            .variants
+            .iter()
+            .filter(|v| !v.diverged_at.is_nan())
+            .count(),
         variant_steps: res.variants.iter().map(|v| v.steps).sum(),
         integrate_seconds: res.integrate_seconds,
         total_seconds: 0.0,
@@ -165,7 +173,10 @@ pub fn memory_estimate(file: &SweepFile, plans: &[Plan], batch: usize) -> usize 
         .record
         .iter()
         .filter_map(|&i| plans.get(i))
-        .map(|p| (p.steps / p.decimation as u64) as usize * std::mem::size_of::<crate::model::ResponseSample>())
+        .map(|p| {
+            (p.steps / p.decimation as u64) as usize
+                * std::mem::size_of::<crate::model::ResponseSample>()
+        })
         .sum();
     plans.len() * (per_result + per_plan + hist) + batch.min(plans.len()) * per_observer + recorded
 }

@@ -43,7 +43,10 @@ impl VariantMetrics {
                         .iter()
                         .map(|&resp| f[resp as usize + 1].harmonics[0] / road)
                         .collect(),
-                    responses.iter().map(|&resp| f[resp as usize + 1].thd()).collect(),
+                    responses
+                        .iter()
+                        .map(|&resp| f[resp as usize + 1].thd())
+                        .collect(),
                 )
             }
             _ if obs.harmonic.is_some() => (

@@ -32,13 +32,29 @@ pub fn spec_hash(text: &str) -> String {
 
 fn safe(name: &str) -> String {
     name.chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == '-' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
 /// Writes every array and table, then the manifest.
-pub fn write(dir: &Path, file: &SweepFile, res: &SweepResults, started: SystemTime, t0: Instant) -> Result<()> {
-    let shape = if file.axes.is_empty() { vec![1] } else { file.shape() };
+pub fn write(
+    dir: &Path,
+    file: &SweepFile,
+    res: &SweepResults,
+    started: SystemTime,
+    t0: Instant,
+) -> Result<()> {
+    let shape = if file.axes.is_empty() {
+        vec![1]
+    } else {
+        file.shape()
+    };
     let n = res.variants.len();
     let mut files: Vec<String> = Vec::new();
     let formats = &file.spec.outputs.formats;
@@ -52,22 +68,54 @@ pub fn write(dir: &Path, file: &SweepFile, res: &SweepResults, started: SystemTi
         Ok(())
     };
     for a in &file.axes {
-        put(format!("axis_{}.npy", safe(&a.parameter)), &[a.values.len()], a.values.clone())?;
+        put(
+            format!("axis_{}.npy", safe(&a.parameter)),
+            &[a.values.len()],
+            a.values.clone(),
+        )?;
     }
-    let has_frf = res.variants.first().map(|v| !v.frf.is_empty()).unwrap_or(false);
+    let has_frf = res
+        .variants
+        .first()
+        .map(|v| !v.frf.is_empty())
+        .unwrap_or(false);
     for (k, r) in res.responses.iter().enumerate() {
-        let col = |f: &dyn Fn(&super::VariantMetrics) -> f64| -> Vec<f64> { res.variants.iter().map(f).collect() };
+        let col = |f: &dyn Fn(&super::VariantMetrics) -> f64| -> Vec<f64> {
+            res.variants.iter().map(f).collect()
+        };
         if has_frf {
-            put(format!("gain_{}.npy", r.name()), &shape, col(&|v| v.frf[k].norm()))?;
-            put(format!("phase_{}.npy", r.name()), &shape, col(&|v| v.frf[k].arg()))?;
+            put(
+                format!("gain_{}.npy", r.name()),
+                &shape,
+                col(&|v| v.frf[k].norm()),
+            )?;
+            put(
+                format!("phase_{}.npy", r.name()),
+                &shape,
+                col(&|v| v.frf[k].arg()),
+            )?;
             put(format!("thd_{}.npy", r.name()), &shape, col(&|v| v.thd[k]))?;
         }
-        put(format!("peak_{}.npy", r.name()), &shape, col(&|v| v.peak[k]))?;
+        put(
+            format!("peak_{}.npy", r.name()),
+            &shape,
+            col(&|v| v.peak[k]),
+        )?;
         put(format!("rms_{}.npy", r.name()), &shape, col(&|v| v.rms[k]))?;
     }
-    let col = |f: &dyn Fn(&super::VariantMetrics) -> f64| -> Vec<f64> { res.variants.iter().map(f).collect() };
-    put("lift_off_fraction.npy".into(), &shape, col(&|v| v.lift_off_fraction))?;
-    put("bump_stop_fraction.npy".into(), &shape, col(&|v| v.bump_stop_fraction))?;
+    let col = |f: &dyn Fn(&super::VariantMetrics) -> f64| -> Vec<f64> {
+        res.variants.iter().map(f).collect()
+    };
+    put(
+        "lift_off_fraction.npy".into(),
+        &shape,
+        col(&|v| v.lift_off_fraction),
+    )?;
+    put(
+        "bump_stop_fraction.npy".into(),
+        &shape,
+        col(&|v| v.bump_stop_fraction),
+    )?;
     put("diverged_at.npy".into(), &shape, col(&|v| v.diverged_at))?;
     if let Some(edges) = &res.histogram_edges {
         let bins = edges.len() - 1;
@@ -81,7 +129,11 @@ pub fn write(dir: &Path, file: &SweepFile, res: &SweepResults, started: SystemTi
         let mut hshape = shape.clone();
         hshape.push(bins);
         put("deflection_pdf.npy".into(), &hshape, data)?;
-        put("deflection_bin_edges.npy".into(), &[edges.len()], edges.clone())?;
+        put(
+            "deflection_bin_edges.npy".into(),
+            &[edges.len()],
+            edges.clone(),
+        )?;
     }
     // Long-format table: one row per variant.
     if csv_on {
@@ -96,7 +148,15 @@ pub fn write(dir: &Path, file: &SweepFile, res: &SweepResults, started: SystemTi
             header.push(format!("peak_{}", r.name()));
             header.push(format!("rms_{}", r.name()));
         }
-        header.extend(["lift_off_fraction", "bump_stop_fraction", "diverged_at", "steps"].map(String::from));
+        header.extend(
+            [
+                "lift_off_fraction",
+                "bump_stop_fraction",
+                "diverged_at",
+                "steps",
+            ]
+            .map(String::from),
+        );
         let rows = res.variants.iter().enumerate().map(|(i, v)| {
             let mut row = vec![i as f64];
             row.extend(file.parameters(i));
@@ -109,7 +169,12 @@ pub fn write(dir: &Path, file: &SweepFile, res: &SweepResults, started: SystemTi
                 row.push(v.peak[k]);
                 row.push(v.rms[k]);
             }
-            row.extend([v.lift_off_fraction, v.bump_stop_fraction, v.diverged_at, v.steps as f64]);
+            row.extend([
+                v.lift_off_fraction,
+                v.bump_stop_fraction,
+                v.diverged_at,
+                v.steps as f64,
+            ]);
             row
         });
         write_csv(&dir.join("variants.csv"), &header, rows)?;
@@ -118,7 +183,11 @@ pub fn write(dir: &Path, file: &SweepFile, res: &SweepResults, started: SystemTi
     for (i, v) in res.variants.iter().enumerate() {
         if let Some(h) = &v.history {
             let mut header = vec!["t".to_string(), "road_displacement".to_string()];
-            header.extend(crate::model::Response::ALL.iter().map(|r| r.name().to_string()));
+            header.extend(
+                crate::model::Response::ALL
+                    .iter()
+                    .map(|r| r.name().to_string()),
+            );
             let rows = h.iter().map(|s| {
                 let mut row = vec![s.t, s.road];
                 row.extend(s.values);

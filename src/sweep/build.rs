@@ -440,12 +440,20 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
             let period = 1.0 / f;
             // Each window is the longer of its cycle count and its time, so a map can settle for
             // a fixed minimum time at high frequencies and a fixed number of periods at low ones.
-            let settle = (period * c.non_negative("excitation.settle_cycles", e.settle_cycles.unwrap_or(20.0))?)
-                .max(c.non_negative("excitation.settle_time", e.settle_time.unwrap_or(0.0))?);
-            let measure = (period * c.non_negative("excitation.measure_cycles", e.measure_cycles.unwrap_or(10.0))?)
-                .max(c.non_negative("excitation.measure_time", e.measure_time.unwrap_or(0.0))?);
+            let settle = (period
+                * c.non_negative("excitation.settle_cycles", e.settle_cycles.unwrap_or(20.0))?)
+            .max(c.non_negative("excitation.settle_time", e.settle_time.unwrap_or(0.0))?);
+            let measure = (period
+                * c.non_negative(
+                    "excitation.measure_cycles",
+                    e.measure_cycles.unwrap_or(10.0),
+                )?)
+            .max(c.non_negative("excitation.measure_time", e.measure_time.unwrap_or(0.0))?);
             if measure <= 0.0 {
-                return Err(c.err("excitation.measure_cycles", "the measurement window is empty (measure_cycles and measure_time are both 0)"));
+                return Err(c.err(
+                    "excitation.measure_cycles",
+                    "the measurement window is empty (measure_cycles and measure_time are both 0)",
+                ));
             }
             let harmonics = e.harmonics.unwrap_or(5);
             if harmonics == 0 {
