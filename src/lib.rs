@@ -1,2 +1,4 @@
 //! frfsweep: quarter-car suspension variants simulated in bulk and turned into
 //! frequency response functions.
+
+pub mod plot;

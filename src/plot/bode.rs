@@ -1,0 +1,252 @@
+//! Bode plots: gain over frequency, with an optional phase panel below.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::axis::{data_range, Axis};
+use super::lines::value_axis;
+use super::{
+    best_legend_corner, draw_legend, draw_mesh, draw_series, frame, save, segments, series_color,
+    DrawError, Figure, LineStyle, MeshSpec, Output, PlotError, Theme,
+};
+
+/// One frequency response in a [`BodePlot`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Series {
+    /// Legend text (empty: no legend entry).
+    pub label: String,
+    /// Frequencies in Hz (positive; others are skipped).
+    pub freq_hz: Vec<f64>,
+    /// Gain (magnitude) at each frequency, same length as `freq_hz`.
+    pub gain: Vec<f64>,
+    /// Phase in radians at each frequency, drawn in degrees in a second
+    /// panel; same length as `freq_hz`.
+    pub phase_rad: Option<Vec<f64>>,
+    /// Line style.
+    pub style: LineStyle,
+}
+
+impl Series {
+    /// Gain-only solid series.
+    pub fn new(label: impl Into<String>, freq_hz: Vec<f64>, gain: Vec<f64>) -> Self {
+        Series {
+            label: label.into(),
+            freq_hz,
+            gain,
+            phase_rad: None,
+            style: LineStyle::Solid,
+        }
+    }
+
+    /// Adds the phase (radians).
+    pub fn phase(mut self, phase_rad: Vec<f64>) -> Self {
+        self.phase_rad = Some(phase_rad);
+        self
+    }
+
+    /// Sets the line style.
+    pub fn style(mut self, style: LineStyle) -> Self {
+        self.style = style;
+        self
+    }
+}
+
+/// Gain (and phase) over a logarithmic frequency axis, e.g. estimated vs
+/// analytic FRF, or FRF overlays of selected excitation amplitudes.
+///
+/// The gain panel carries the legend; when any series has a phase, a phase
+/// panel in degrees is drawn below it on the same frequency axis (each run
+/// of finite phase values unwrapped, so ±180° crossings stay continuous). Frequency
+/// ticks are decades labelled in Hz (1-2-5 ticks on spans under a decade).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodePlot {
+    /// Title above the plot (empty: none).
+    pub title: String,
+    /// Frequency axis label, e.g. `Frequency [Hz]`.
+    pub x_label: String,
+    /// Gain axis label with units, e.g. `|z_s / z_r| [-]`.
+    pub gain_label: String,
+    /// Curves to draw, coloured in order from [`PALETTE`](super::PALETTE).
+    pub series: Vec<Series>,
+    /// Logarithmic gain axis.
+    pub log_gain: bool,
+}
+
+impl Default for BodePlot {
+    fn default() -> Self {
+        BodePlot {
+            title: String::new(),
+            x_label: "Frequency [Hz]".to_string(),
+            gain_label: "Gain [-]".to_string(),
+            series: Vec::new(),
+            log_gain: false,
+        }
+    }
+}
+
+/// Writes `plot` as `<stem>.png` and `<stem>.svg` (or as `out` says) and
+/// returns the files written.
+pub fn bode(out: impl Into<Output>, plot: &BodePlot) -> Result<Vec<std::path::PathBuf>, PlotError> {
+    save(plot, out)
+}
+
+impl Figure for BodePlot {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
+        if self.series.is_empty() {
+            return Err(DrawError::NoData("Bode plot has no series".into()));
+        }
+        let mut gains = Vec::with_capacity(self.series.len());
+        let mut phases = Vec::with_capacity(self.series.len());
+        for (i, s) in self.series.iter().enumerate() {
+            let name = || format!("series {i} ({:?})", s.label);
+            if s.gain.len() != s.freq_hz.len() {
+                return Err(DrawError::InvalidInput(format!(
+                    "{}: {} frequencies but {} gains",
+                    name(),
+                    s.freq_hz.len(),
+                    s.gain.len()
+                )));
+            }
+            gains.push(segments(&s.freq_hz, &s.gain, true, self.log_gain));
+            let ph = match &s.phase_rad {
+                Some(p) if p.len() != s.freq_hz.len() => {
+                    return Err(DrawError::InvalidInput(format!(
+                        "{}: {} frequencies but {} phases",
+                        name(),
+                        s.freq_hz.len(),
+                        p.len()
+                    )))
+                }
+                Some(p) => {
+                    let deg: Vec<f64> = p.iter().map(|r| r.to_degrees()).collect();
+                    let mut segs = segments(&s.freq_hz, &deg, true, false);
+                    segs.iter_mut().for_each(|s| unwrap_degrees(s));
+                    Some(segs)
+                }
+                None => None,
+            };
+            phases.push(ph);
+        }
+        let gain_pts = || gains.iter().flatten().flatten();
+        let phase_pts = || phases.iter().flatten().flatten().flatten();
+        if gain_pts().next().is_none() {
+            return Err(DrawError::NoData(format!(
+                "Bode plot: no finite{} gain at a positive frequency in any series",
+                if self.log_gain { ", positive" } else { "" }
+            )));
+        }
+        let has_phase = phase_pts().next().is_some();
+
+        let (flo, fhi) = data_range(gain_pts().chain(phase_pts()).map(|p| p.0), true)
+            .expect("non-empty: checked above");
+        let x = Axis::frequency(flo, fhi, true).with_suffix(" Hz");
+        let y = value_axis(gain_pts().map(|p| p.1), self.log_gain);
+
+        let theme = Theme::for_area(area);
+        let body = frame(area, &self.title, &theme)?;
+        let (top, bottom) = if has_phase {
+            let h = body.dim_in_pixel().1;
+            let (t, b) = body.split_vertically((h as f64 * 0.58) as u32);
+            (t, Some(b))
+        } else {
+            (body, None)
+        };
+
+        let mut gain_chart = ChartBuilder::on(&top)
+            .margin_top(theme.margin / 2)
+            .margin_right(theme.margin * 2)
+            .margin_left(theme.margin / 2)
+            .x_label_area_size(if has_phase {
+                theme.margin / 2
+            } else {
+                theme.x_area
+            })
+            .y_label_area_size(theme.y_area)
+            .build_cartesian_2d(x.clone(), y.clone())?;
+        let x_desc = if has_phase { "" } else { self.x_label.as_str() };
+        let spec = MeshSpec {
+            x_label: x_desc,
+            y_label: &self.gain_label,
+            x_tick_labels: !has_phase,
+            grid: true,
+        };
+        draw_mesh(&mut gain_chart, &x, &y, spec, &theme)?;
+        for (i, (s, segs)) in self.series.iter().zip(&gains).enumerate() {
+            draw_series(
+                &mut gain_chart,
+                segs,
+                s.style,
+                series_color(i),
+                &s.label,
+                &theme,
+            )?;
+        }
+        let any_label = self.series.iter().any(|s| !s.label.is_empty());
+        let corner = best_legend_corner(&x, &y, gain_pts().copied());
+        draw_legend(&mut gain_chart, any_label, corner, &theme)?;
+
+        if let Some(bottom) = bottom {
+            let (plo, phi) = data_range(phase_pts().map(|p| p.1), false).expect("has_phase");
+            let pad = ((phi - plo) * 0.05).max(1.0);
+            // As many ticks as fit with 1.5 label heights between them.
+            let plot_h = bottom.dim_in_pixel().1 as f64 - (theme.x_area + theme.margin) as f64;
+            let max_ticks = ((plot_h / (1.5 * theme.tick)) as usize).clamp(3, 9);
+            let py = Axis::linear_with_steps(
+                plo - pad,
+                phi + pad,
+                &[5.0, 10.0, 15.0, 30.0, 45.0, 90.0, 180.0, 360.0],
+                max_ticks,
+            );
+            let mut phase_chart = ChartBuilder::on(&bottom)
+                .margin_top(theme.margin / 2)
+                .margin_right(theme.margin * 2)
+                .margin_left(theme.margin / 2)
+                .x_label_area_size(theme.x_area)
+                .y_label_area_size(theme.y_area)
+                .build_cartesian_2d(x.clone(), py.clone())?;
+            let spec = MeshSpec {
+                x_label: &self.x_label,
+                y_label: "Phase [deg]",
+                x_tick_labels: true,
+                grid: true,
+            };
+            draw_mesh(&mut phase_chart, &x, &py, spec, &theme)?;
+            for (i, (s, segs)) in self.series.iter().zip(&phases).enumerate() {
+                if let Some(segs) = segs {
+                    draw_series(&mut phase_chart, segs, s.style, series_color(i), "", &theme)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Removes ±360° jumps between neighbouring points (like numpy's `unwrap`),
+/// so a phase crossing ±180° is drawn as a continuous curve.
+fn unwrap_degrees(seg: &mut [(f64, f64)]) {
+    let mut offset = 0.0;
+    for i in 1..seg.len() {
+        let prev = seg[i - 1].1;
+        let mut cur = seg[i].1 + offset;
+        while cur - prev > 180.0 {
+            cur -= 360.0;
+            offset -= 360.0;
+        }
+        while cur - prev < -180.0 {
+            cur += 360.0;
+            offset += 360.0;
+        }
+        seg[i].1 = cur;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn unwrap_removes_jumps() {
+        let mut s = vec![(1.0, 170.0), (2.0, -175.0), (3.0, -160.0), (4.0, 170.0)];
+        super::unwrap_degrees(&mut s);
+        let ph: Vec<f64> = s.iter().map(|p| p.1).collect();
+        assert_eq!(ph, [170.0, 185.0, 200.0, 170.0]);
+    }
+}
