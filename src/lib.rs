@@ -7,6 +7,7 @@
 //! - [`engine`]: integration (RK4 over batches of variants).
 //! - [`observe`]: streaming observers (first harmonic, statistics, histograms).
 //! - [`sweep`]: sweep files, variants and their expansion.
+//! - [`plot`]: Bode plots, heat maps, line and scatter plots (PNG and SVG, embedded font).
 //! - [`output`]: run directories, `.npy`, CSV and manifests, written atomically.
 
 pub mod analytic;
@@ -16,6 +17,7 @@ pub mod excitation;
 pub mod model;
 pub mod observe;
 pub mod output;
+pub mod plot;
 pub mod run;
 pub mod sweep;
 
