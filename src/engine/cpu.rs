@@ -25,25 +25,26 @@ impl CpuEngine {
         Self { precision }
     }
 
-    /// Name for manifests and logs.
-    pub fn name(&self) -> &'static str {
-        match self.precision {
-            Precision::F64 => "cpu-f64",
-            Precision::F32 => "cpu-f32",
-        }
-    }
-
-    /// Runs a batch of variants in parallel; results are in the order of `jobs`.
-    pub fn run(&self, jobs: &[Job]) -> Vec<VariantResult> {
-        jobs.par_iter().map(|j| self.run_one(j)).collect()
-    }
-
     /// Runs one variant.
     pub fn run_one(&self, job: &Job) -> VariantResult {
         match self.precision {
             Precision::F64 => simulate::<f64>(&job.system, job),
             Precision::F32 => simulate::<f32>(&job.system.cast::<f32>(), job),
         }
+    }
+}
+
+impl super::Engine for CpuEngine {
+    fn name(&self) -> String {
+        match self.precision {
+            Precision::F64 => "cpu-f64".into(),
+            Precision::F32 => "cpu-f32".into(),
+        }
+    }
+
+    /// Runs a batch of variants in parallel; results are in the order of `jobs`.
+    fn run(&self, jobs: &[Job]) -> crate::Result<Vec<VariantResult>> {
+        Ok(jobs.par_iter().map(|j| self.run_one(j)).collect())
     }
 }
 

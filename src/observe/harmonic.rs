@@ -30,10 +30,14 @@ pub struct FirstHarmonic {
     pub frequency: f64,
     /// Highest harmonic `K`.
     pub harmonics: usize,
-    gram: Vec<f64>,
-    proj: Vec<[f64; CHANNELS]>,
+    /// Upper triangle (row-major, `n × n`, `n = 2K + 1`) of the Gram matrix `Σ φ φᵀ` over
+    /// the basis `[1, cos θ, sin θ, cos 2θ, sin 2θ, …]`; another engine may fill it.
+    pub gram: Vec<f64>,
+    /// Projections `Σ φ_i y_c` per basis function `i` and channel `c` (road first).
+    pub proj: Vec<[f64; CHANNELS]>,
     basis: Vec<f64>,
-    count: u64,
+    /// Samples accumulated.
+    pub count: u64,
 }
 
 /// The fitted complex amplitudes of one channel.

@@ -6,7 +6,7 @@ pub mod writer;
 
 pub use results::VariantMetrics;
 
-use crate::engine::{CpuEngine, Job};
+use crate::engine::{CpuEngine, Engine, Job};
 use crate::error::Result;
 use crate::model::Response;
 use crate::sweep::{Plan, SweepFile};
@@ -83,10 +83,19 @@ pub fn plans(file: &SweepFile) -> Result<Vec<Plan>> {
         .collect()
 }
 
-/// Integrates every variant of `file` on the CPU engine, batch by batch.
+/// Integrates every variant of `file` on the CPU engine of the file's precision.
 pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
+    let engine = CpuEngine::new(file.spec.integration.precision);
+    simulate_on(&engine, file, opts)
+}
+
+/// Integrates every variant of `file` on `engine`, batch by batch.
+pub fn simulate_on(
+    engine: &dyn Engine,
+    file: &SweepFile,
+    opts: &RunOptions,
+) -> Result<SweepResults> {
     let plans = plans(file)?;
-    let engine = CpuEngine::new(plans[0].precision);
     let responses = plans[0].responses.clone();
     let record: std::collections::HashSet<usize> =
         file.spec.outputs.record.iter().copied().collect();
@@ -100,9 +109,10 @@ pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
             .enumerate()
             .map(|(k, p)| p.job(record.contains(&(base + k))))
             .collect::<Result<_>>()?;
-        let out: Vec<VariantMetrics> = jobs
-            .par_iter()
-            .map(|j| VariantMetrics::from_result(engine.run_one(j), &responses))
+        let out: Vec<VariantMetrics> = engine
+            .run(&jobs)?
+            .into_par_iter()
+            .map(|r| VariantMetrics::from_result(r, &responses))
             .collect();
         variants.extend(out);
         if !opts.quiet {
@@ -123,7 +133,7 @@ pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
         responses,
         variants,
         histogram_edges,
-        engine: engine.name().to_string(),
+        engine: engine.name(),
         integrate_seconds: start.elapsed().as_secs_f64(),
     })
 }
