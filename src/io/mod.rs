@@ -1,0 +1,8 @@
+//! Reading and writing time histories and numeric tables.
+
+pub mod timeseries;
+
+pub use timeseries::{
+    load, load_csv, load_npy, read_csv, write_csv_atomic, write_npy_1d_atomic, write_npy_2d_atomic,
+    TimeSeries, TimeseriesError,
+};
