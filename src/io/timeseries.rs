@@ -317,10 +317,30 @@ pub fn load_csv(path: impl AsRef<Path>) -> Result<TimeSeries, TimeseriesError> {
 }
 
 /// Read CSV text with a header row from `reader`; `path` names it in errors.
-pub fn read_csv<R: Read>(reader: R, path: impl AsRef<Path>) -> Result<TimeSeries, TimeseriesError> {
+pub fn read_csv<R: Read>(
+    mut reader: R,
+    path: impl AsRef<Path>,
+) -> Result<TimeSeries, TimeseriesError> {
     let path = path.as_ref();
+    let mut text = Vec::new();
+    reader.read_to_end(&mut text).map_err(io_err(path))?;
+    // 1-based file line of a byte offset. (The csv reader's own line count
+    // skips blank lines, so it is derived from the record's byte offset.)
+    let newlines: Vec<usize> = text
+        .iter()
+        .enumerate()
+        .filter_map(|(i, &b)| (b == b'\n').then_some(i))
+        .collect();
+    // A record's offset can point at blank lines the reader skipped before it.
+    let line_of = |byte: u64| {
+        let mut b = byte as usize;
+        while b < text.len() && (text[b] == b'\n' || text[b] == b'\r') {
+            b += 1;
+        }
+        newlines.partition_point(|&i| i < b) as u64 + 1
+    };
     let csv_err = |e: csv::Error| {
-        let line = e.position().map_or(0, |p| p.line());
+        let line = e.position().map_or(0, |p| line_of(p.byte()));
         match e.into_kind() {
             csv::ErrorKind::Io(source) => TimeseriesError::Io {
                 path: path.to_path_buf(),
@@ -337,7 +357,7 @@ pub fn read_csv<R: Read>(reader: R, path: impl AsRef<Path>) -> Result<TimeSeries
         .has_headers(true)
         .flexible(true)
         .trim(csv::Trim::All)
-        .from_reader(reader);
+        .from_reader(text.as_slice());
     let header = rdr.headers().map_err(csv_err)?.clone();
     if header.is_empty() || (header.len() == 1 && header[0].is_empty()) {
         return Err(TimeseriesError::Empty {
@@ -356,7 +376,7 @@ pub fn read_csv<R: Read>(reader: R, path: impl AsRef<Path>) -> Result<TimeSeries
     let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     let mut record = csv::StringRecord::new();
     while rdr.read_record(&mut record).map_err(csv_err)? {
-        let line = record.position().map_or(0, |p| p.line());
+        let line = record.position().map_or(0, |p| line_of(p.byte()));
         if record.len() != names.len() {
             return Err(TimeseriesError::RaggedRow {
                 path: path.to_path_buf(),

@@ -532,16 +532,20 @@ impl SegmentFft {
             out[0] = Complex64::new(z0.re + z0.im, 0.0);
             out[m] = Complex64::new(z0.re - z0.im, 0.0);
             let half_neg_i = Complex64::new(0.0, -0.5);
-            for k in 1..m {
+            // X[k] = E[k] + W^k O[k], E = (Z[k] + conj Z[m-k]) / 2,
+            // O = (Z[k] - conj Z[m-k]) / 2i, W = exp(-2πi/nfft).
+            for (k, o_k) in out.iter_mut().enumerate().take(m).skip(1) {
                 let zk = self.buf[k];
                 let zc = self.buf[m - k].conj();
                 let e = (zk + zc) * 0.5;
                 let o = (zk - zc) * half_neg_i;
-                out[k] = e + self.twiddles[k] * o;
+                *o_k = e + self.twiddles[k] * o;
             }
             if self.n_out == nfft {
-                for k in m + 1..nfft {
-                    out[k] = out[nfft - k].conj();
+                // Two-sided: X[nfft - k] = conj X[k].
+                let (lo, hi) = out.split_at_mut(m + 1);
+                for (v, src) in hi.iter_mut().zip(lo[1..m].iter().rev()) {
+                    *v = src.conj();
                 }
             }
         } else {
