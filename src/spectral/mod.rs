@@ -7,9 +7,9 @@
 //! conjugation convention `Pxy = E[conj(X) Y]`: `csd(x, y)` is the spectrum of
 //! `y` relative to `x`, and `H1 = Pxy / Pxx` is the FRF from `x` to `y`.
 //!
-//! * [`window`]: Hann, Hamming, boxcar, flat top; periodic and symmetric.
+//! * [`mod@window`]: Hann, Hamming, boxcar, flat top; periodic and symmetric.
 //! * [`detrend`]: none, constant, linear.
-//! * [`welch`]: [`WelchOptions`], [`welch()`], [`csd()`] and the multi-channel
+//! * [`mod@welch`]: [`WelchOptions`], [`welch()`], [`csd()`] and the multi-channel
 //!   [`cross_spectra()`] (one input, many outputs, one FFT per segment and
 //!   channel).
 //! * [`streaming`]: [`StreamingWelch`], the same estimate from chunks in
