@@ -742,6 +742,9 @@ pub(crate) fn check_finite(
 ///
 /// All channels must have the same length, at least `nperseg`, and be
 /// finite. `ys` may be empty (then only `Pxx` is computed).
+///
+/// Memory: `O(K·nfft)` for the mean; the median keeps every segment's
+/// periodograms, `O(K·n_segments·nfft)`.
 pub fn cross_spectra<Y: AsRef<[f64]>>(
     x: &[f64],
     ys: &[Y],
