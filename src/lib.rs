@@ -8,17 +8,21 @@
 //! - [`observe`]: streaming observers (first harmonic, statistics, histograms).
 //! - [`sweep`]: sweep files, variants and their expansion.
 //! - [`plot`]: Bode plots, heat maps, line and scatter plots (PNG and SVG, embedded font).
+//! - [`spectral`]: windows, Welch PSD/CSD, H1/H2/coherence, streaming accumulators (scipy semantics).
+//! - [`io`]: measured time histories (CSV, `.npy`) in and out.
 //! - [`output`]: run directories, `.npy`, CSV and manifests, written atomically.
 
 pub mod analytic;
 pub mod engine;
 pub mod error;
 pub mod excitation;
+pub mod io;
 pub mod model;
 pub mod observe;
 pub mod output;
 pub mod plot;
 pub mod run;
+pub mod spectral;
 pub mod sweep;
 
 pub use error::{Error, Result};
