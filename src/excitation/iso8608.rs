@@ -123,6 +123,44 @@ impl RandomRoad {
         r
     }
 
+    /// Tabulates the road at `n · spacing` for `n = 0..count` (s). Each harmonic's phasor is
+    /// advanced by an exact rotation and re-anchored with a direct `sin_cos` every 256 samples,
+    /// so the table equals [`RandomRoad::eval`] to about 1e-14 of the amplitude.
+    pub fn tabulate(&self, spacing: f64, count: usize) -> super::SampledRoad {
+        use rayon::prelude::*;
+        const BLOCK: usize = 256;
+        let mut z = vec![0.0; count];
+        let mut v = vec![0.0; count];
+        z.par_chunks_mut(BLOCK)
+            .zip(v.par_chunks_mut(BLOCK))
+            .enumerate()
+            .for_each(|(b, (zc, vc))| {
+                let n0 = b * BLOCK;
+                for i in 0..self.amplitudes.len() {
+                    let (a, w) = (self.amplitudes[i], self.omegas[i]);
+                    let t0 = n0 as f64 * spacing;
+                    let cycles = w * t0 / TAU;
+                    let (mut s, mut c) =
+                        (TAU * (cycles - cycles.floor()) + self.phases[i]).sin_cos();
+                    let (ds, dc) = (w * spacing).sin_cos();
+                    for k in 0..zc.len() {
+                        zc[k] += a * s;
+                        vc[k] += a * w * c;
+                        let s2 = s * dc + c * ds;
+                        c = c * dc - s * ds;
+                        s = s2;
+                    }
+                }
+            });
+        super::SampledRoad {
+            spacing,
+            z,
+            v,
+            max_frequency: self.max_frequency(),
+            max_amplitude: self.max_amplitude(),
+        }
+    }
+
     /// Variance of the displacement (m²): `Σ A_i² / 2`.
     pub fn variance(&self) -> f64 {
         self.amplitudes.iter().map(|a| 0.5 * a * a).sum()
@@ -155,6 +193,13 @@ mod tests {
         );
         let again = RandomRoad::new(RoadClass::C, 20.0, 0.011, 2.83, 400, 7);
         assert_eq!(r.eval(3.21), again.eval(3.21));
+        let table = r.tabulate(1.25e-4, 50_000);
+        for &n in &[0usize, 1, 255, 256, 1000, 49_999] {
+            let want = r.eval(n as f64 * 1.25e-4);
+            assert!((table.z[n] - want.z).abs() < 1e-12, "z at {n}");
+            assert!((table.v[n] - want.v).abs() < 1e-10, "v at {n}");
+            assert_eq!(table.eval(n as f64 * 1.25e-4).z, table.z[n]);
+        }
         let other = RandomRoad::new(RoadClass::C, 20.0, 0.011, 2.83, 400, 8);
         assert_ne!(r.eval(3.21), other.eval(3.21));
     }

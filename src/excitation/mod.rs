@@ -5,11 +5,15 @@
 
 pub mod chirp;
 pub mod iso8608;
+pub mod sampled;
 pub mod sine;
 
 pub use chirp::{ChirpSegment, CompositeChirp};
 pub use iso8608::{RandomRoad, RoadClass};
+pub use sampled::SampledRoad;
 pub use sine::Sine;
+
+use std::sync::Arc;
 
 use crate::model::Road;
 
@@ -22,6 +26,8 @@ pub enum Excitation {
     Chirp(CompositeChirp),
     /// A random road profile after ISO 8608 driven at constant speed.
     Random(RandomRoad),
+    /// Any input tabulated on the half-step grid (shared between variants).
+    Sampled(Arc<SampledRoad>),
 }
 
 impl Excitation {
@@ -32,6 +38,7 @@ impl Excitation {
             Excitation::Sine(s) => s.eval(t),
             Excitation::Chirp(c) => c.eval(t),
             Excitation::Random(r) => r.eval(t),
+            Excitation::Sampled(s) => s.eval(t),
         }
     }
 
@@ -41,6 +48,7 @@ impl Excitation {
             Excitation::Sine(s) => s.frequency,
             Excitation::Chirp(c) => c.max_frequency(),
             Excitation::Random(r) => r.max_frequency(),
+            Excitation::Sampled(s) => s.max_frequency,
         }
     }
 
@@ -51,6 +59,7 @@ impl Excitation {
             Excitation::Sine(s) => s.amplitude,
             Excitation::Chirp(c) => c.max_amplitude(),
             Excitation::Random(r) => r.max_amplitude(),
+            Excitation::Sampled(s) => s.max_amplitude,
         }
     }
 }

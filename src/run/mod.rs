@@ -83,6 +83,29 @@ pub fn plans(file: &SweepFile) -> Result<Vec<Plan>> {
         .collect()
 }
 
+/// Replaces random-road inputs by tables on the half-step grid, one table per distinct road
+/// shared by every variant that drives it (a 300-harmonic road costs 600 `sin_cos` per step
+/// evaluated directly).
+pub fn tabulate_roads(plans: &mut [Plan]) {
+    use crate::excitation::{Excitation, RandomRoad, SampledRoad};
+    use std::sync::Arc;
+    let mut cache: Vec<(RandomRoad, f64, u64, Arc<SampledRoad>)> = Vec::new();
+    for p in plans.iter_mut() {
+        if let Excitation::Random(r) = &p.excitation {
+            let found = cache
+                .iter()
+                .find(|(c, dt, n, _)| c == r && *dt == p.dt && *n == p.steps)
+                .map(|e| e.3.clone());
+            let table = found.unwrap_or_else(|| {
+                let t = Arc::new(r.tabulate(0.5 * p.dt, 2 * p.steps as usize + 1));
+                cache.push((r.clone(), p.dt, p.steps, t.clone()));
+                t
+            });
+            p.excitation = Excitation::Sampled(table);
+        }
+    }
+}
+
 /// Integrates every variant of `file` on the CPU engine of the file's precision.
 pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
     let engine = CpuEngine::new(file.spec.integration.precision);
@@ -95,7 +118,8 @@ pub fn simulate_on(
     file: &SweepFile,
     opts: &RunOptions,
 ) -> Result<SweepResults> {
-    let plans = plans(file)?;
+    let mut plans = plans(file)?;
+    tabulate_roads(&mut plans);
     let responses = plans[0].responses.clone();
     let record: std::collections::HashSet<usize> =
         file.spec.outputs.record.iter().copied().collect();

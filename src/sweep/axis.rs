@@ -44,10 +44,16 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
             linspace(r.from, r.to, r.steps)
         } else if let Some(r) = &a.log_range {
             check_range(r, &field("log_range"), src, true)?;
-            linspace(r.from.ln(), r.to.ln(), r.steps)
+            let mut v: Vec<f64> = linspace(r.from.ln(), r.to.ln(), r.steps)
                 .into_iter()
                 .map(f64::exp)
-                .collect()
+                .collect();
+            // exp(ln(x)) is not always x: keep the ends exactly as written.
+            v[0] = r.from;
+            if r.steps > 1 {
+                v[r.steps - 1] = r.to;
+            }
+            v
         } else {
             let v = a.values.clone().unwrap_or_default();
             if v.is_empty() {
