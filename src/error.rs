@@ -55,6 +55,18 @@ pub enum Error {
         /// The system error.
         source: std::io::Error,
     },
+    /// Spectral estimation.
+    #[error(transparent)]
+    Spectral(#[from] crate::spectral::SpectralError),
+    /// Reading measured time histories.
+    #[error(transparent)]
+    Timeseries(#[from] crate::io::TimeseriesError),
+    /// The linear model.
+    #[error(transparent)]
+    Analytic(#[from] crate::analytic::AnalyticError),
+    /// Drawing or writing a figure.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
     /// Anything else with a message.
     #[error("{0}")]
     Other(String),

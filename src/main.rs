@@ -76,6 +76,25 @@ fn real_main() -> Result<()> {
                 batch_size,
             };
             let s = run::run(&f, &opts).with_context(|| format!("running {}", f.source.name))?;
+            if let Some(v) = &s.validation {
+                println!(
+                    "linear model vs analytic FRF ({}, {:.2}-{:.2} Hz, {} points):",
+                    v.method,
+                    v.band.0,
+                    v.band.1,
+                    v.agreement.first().map(|a| a.points).unwrap_or(0)
+                );
+                for a in &v.agreement {
+                    println!(
+                        "  {:<24} worst gain error {:.3e} at {:.3} Hz, worst phase error {:.2e} rad, min coherence {:.5}",
+                        a.response,
+                        a.worst_gain_error,
+                        a.at_frequency,
+                        a.worst_phase_error,
+                        a.min_coherence
+                    );
+                }
+            }
             if !quiet {
                 eprintln!(
                     "{} variants ({} diverged), {:.3e} variant-steps in {:.2} s ({:.3e} variant-steps/s); wrote {}",

@@ -147,3 +147,41 @@ fn check_damping(field: &'static str, value: f64) -> Result<(), AnalyticError> {
         Ok(())
     }
 }
+
+impl LinearQuarterCar {
+    /// The linear model of a quarter car that *is* linear: linear spring without stops, linear
+    /// damper without hysteresis or friction, tire that cannot lift off. `None` otherwise (then
+    /// no analytic FRF describes it exactly).
+    pub fn from_car(car: &crate::model::QuarterCar) -> Option<Self> {
+        use crate::model::{DamperCurve, SpringCurve};
+        let s = &car.spring;
+        let rate = match s.curve {
+            SpringCurve::Linear { rate }
+                if s.bump_stop.is_none() && s.hard_limit.is_none() && s.rebound_stop.is_none() =>
+            {
+                rate
+            }
+            _ => return None,
+        };
+        let d = &car.damper;
+        let damping = match d.curve {
+            DamperCurve::Linear { coefficient }
+                if d.hysteresis.is_none() && d.friction.is_none() =>
+            {
+                coefficient
+            }
+            _ => return None,
+        };
+        if car.tire.lift_off {
+            return None;
+        }
+        Some(Self {
+            sprung_mass: car.sprung_mass,
+            unsprung_mass: car.unsprung_mass,
+            spring_rate: rate,
+            damping,
+            tire_stiffness: car.tire.stiffness,
+            tire_damping: car.tire.damping,
+        })
+    }
+}

@@ -92,6 +92,21 @@ pub enum Response {
 }
 
 impl Response {
+    /// The analytic counterpart of a simulated response (`None` for the total tire force and
+    /// the damper force, which have no FRF of their own).
+    pub fn from_model(r: crate::model::Response) -> Option<Self> {
+        use crate::model::Response as M;
+        Some(match r {
+            M::SprungDisplacement => Response::SprungDisplacement,
+            M::UnsprungDisplacement => Response::UnsprungDisplacement,
+            M::SprungAcceleration => Response::SprungAcceleration,
+            M::UnsprungAcceleration => Response::UnsprungAcceleration,
+            M::SuspensionDeflection => Response::SuspensionDeflection,
+            M::TireForce => Response::DynamicTireForce,
+            M::TotalTireForce | M::DamperForce => return None,
+        })
+    }
+
     /// All responses, in the order of the rows of `C`, `D0`, `D1`.
     pub const ALL: [Response; N_RESPONSES] = [
         Response::SprungDisplacement,

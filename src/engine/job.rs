@@ -45,7 +45,7 @@ pub struct Outcome {
 }
 
 /// A variant's result: how it ended and what its observers saw.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct VariantResult {
     /// How the run ended.
     pub outcome: Outcome,

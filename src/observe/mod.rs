@@ -4,11 +4,13 @@
 pub mod harmonic;
 pub mod histogram;
 pub mod recorder;
+pub mod spectral;
 pub mod stats;
 
 pub use harmonic::{FirstHarmonic, HarmonicFit};
 pub use histogram::Histogram;
 pub use recorder::Recorder;
+pub use spectral::SpectralObserver;
 pub use stats::{ChannelStats, Stats};
 
 use crate::model::ResponseSample;
@@ -28,10 +30,12 @@ pub struct ObserverConfig {
     pub histogram: Option<(usize, f64, f64)>,
     /// Keep the whole (decimated) time history.
     pub record: bool,
+    /// Welch cross-spectra of the road against these responses.
+    pub spectral: Option<(crate::spectral::WelchOptions, Vec<crate::model::Response>)>,
 }
 
 /// The observers of one variant.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Observers {
     /// Peak, RMS, contact fractions: always on.
     pub stats: Stats,
@@ -41,6 +45,8 @@ pub struct Observers {
     pub histogram: Option<Histogram>,
     /// Time history, if asked for.
     pub recorder: Option<Recorder>,
+    /// Streaming Welch cross-spectra, if configured.
+    pub spectral: Option<SpectralObserver>,
 }
 
 impl Observers {
@@ -51,6 +57,10 @@ impl Observers {
             harmonic: cfg.harmonic.map(|(f, k)| FirstHarmonic::new(f, k)),
             histogram: cfg.histogram.map(|(n, lo, hi)| Histogram::new(n, lo, hi)),
             recorder: cfg.record.then(Recorder::default),
+            spectral: cfg.spectral.as_ref().map(|(o, r)| {
+                SpectralObserver::new(o.clone(), r.clone())
+                    .expect("Welch options are validated when the plan is built")
+            }),
         }
     }
 
@@ -66,6 +76,9 @@ impl Observers {
         }
         if let Some(r) = &mut self.recorder {
             r.observe(s);
+        }
+        if let Some(w) = &mut self.spectral {
+            w.observe(s);
         }
     }
 }

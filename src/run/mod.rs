@@ -1,7 +1,9 @@
 //! Running a sweep file: expand the variants, integrate them in batches, reduce each to its
 //! metrics as it finishes, write the run directory.
 
+pub mod figures;
 pub mod results;
+pub mod validation;
 pub mod writer;
 
 pub use results::VariantMetrics;
@@ -50,6 +52,8 @@ pub struct RunSummary {
     pub integrate_seconds: f64,
     /// Whole run wall time (s).
     pub total_seconds: f64,
+    /// Agreement with the analytic FRF, when the model is linear.
+    pub validation: Option<validation::Validation>,
 }
 
 /// The sweep's results in memory.
@@ -65,6 +69,8 @@ pub struct SweepResults {
     pub engine: String,
     /// Integration wall time (s).
     pub integrate_seconds: f64,
+    /// The plans the variants ran (index order).
+    pub plans: Vec<Plan>,
 }
 
 /// Output directory of a run: `--out`, else the file's `output`, else `out/<name>`.
@@ -121,6 +127,11 @@ pub fn simulate_on(
     let mut plans = plans(file)?;
     tabulate_roads(&mut plans);
     let responses = plans[0].responses.clone();
+    let band = plans[0]
+        .spectral
+        .as_ref()
+        .map(|s| s.band)
+        .unwrap_or((0.0, 0.0));
     let record: std::collections::HashSet<usize> =
         file.spec.outputs.record.iter().copied().collect();
     let mut variants = Vec::with_capacity(plans.len());
@@ -136,7 +147,7 @@ pub fn simulate_on(
         let out: Vec<VariantMetrics> = engine
             .run(&jobs)?
             .into_par_iter()
-            .map(|r| VariantMetrics::from_result(r, &responses))
+            .map(|r| VariantMetrics::from_result(r, &responses, band))
             .collect();
         variants.extend(out);
         if !opts.quiet {
@@ -159,6 +170,7 @@ pub fn simulate_on(
         histogram_edges,
         engine: engine.name(),
         integrate_seconds: start.elapsed().as_secs_f64(),
+        plans,
     })
 }
 
@@ -180,8 +192,9 @@ pub fn run(file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
         variant_steps: res.variants.iter().map(|v| v.steps).sum(),
         integrate_seconds: res.integrate_seconds,
         total_seconds: 0.0,
+        validation: validation::against_analytic(&res.plans, &res, file.spec.outputs.compare_band),
     };
-    writer::write(&dir, file, &res, started, t0)?;
+    writer::write(&dir, file, &res, summary.validation.as_ref(), started, t0)?;
     Ok(RunSummary {
         total_seconds: t0.elapsed().as_secs_f64(),
         ..summary

@@ -28,12 +28,63 @@ pub struct VariantMetrics {
     pub histogram: Option<Vec<u64>>,
     /// Full history (when recorded).
     pub history: Option<Vec<ResponseSample>>,
+    /// Welch FRF estimates over the reported band (when `[spectral]` is set and the run did
+    /// not diverge).
+    pub spectra: Option<SpectralFrf>,
+}
+
+/// H1, H2 and coherence of each reported response against the road, over the band.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectralFrf {
+    /// Frequencies (Hz).
+    pub freqs: Vec<f64>,
+    /// H1 = Pxy / Pxx per response (response unit per m).
+    pub h1: Vec<Vec<Complex64>>,
+    /// H2 = Pyy / Pyx per response.
+    pub h2: Vec<Vec<Complex64>>,
+    /// Magnitude-squared coherence per response (1).
+    pub coherence: Vec<Vec<f64>>,
+    /// Segments averaged.
+    pub segments: usize,
+}
+
+impl SpectralFrf {
+    /// Reduces cross-spectra to the band `[lo, hi]` (Hz).
+    pub fn from_spectra(cs: &crate::spectral::CrossSpectra, band: (f64, f64)) -> Option<Self> {
+        let keep: Vec<usize> = (0..cs.freqs.len())
+            .filter(|&i| cs.freqs[i] >= band.0 && cs.freqs[i] <= band.1)
+            .collect();
+        let pick = |v: Vec<Complex64>| keep.iter().map(|&i| v[i]).collect::<Vec<_>>();
+        let mut h1 = Vec::new();
+        let mut h2 = Vec::new();
+        let mut coherence = Vec::new();
+        for k in 0..cs.n_outputs() {
+            h1.push(pick(cs.h1(k).ok()?));
+            h2.push(pick(cs.h2(k).ok()?));
+            let c = cs.coherence(k).ok()?;
+            coherence.push(keep.iter().map(|&i| c[i]).collect());
+        }
+        Some(Self {
+            freqs: keep.iter().map(|&i| cs.freqs[i]).collect(),
+            h1,
+            h2,
+            coherence,
+            segments: cs.n_segments,
+        })
+    }
 }
 
 impl VariantMetrics {
     /// Reduces an engine result to the reported responses.
-    pub fn from_result(r: VariantResult, responses: &[Response]) -> Self {
+    pub fn from_result(r: VariantResult, responses: &[Response], band: (f64, f64)) -> Self {
         let obs = r.observers;
+        let spectra = match (obs.spectral, r.outcome.diverged_at) {
+            (Some(w), None) => w
+                .finish()
+                .ok()
+                .and_then(|cs| SpectralFrf::from_spectra(&cs, band)),
+            _ => None,
+        };
         let fits = obs.harmonic.as_ref().and_then(|h| h.solve());
         let (frf, thd) = match (&fits, r.outcome.diverged_at) {
             (Some(f), None) => {
@@ -66,6 +117,7 @@ impl VariantMetrics {
             steps: r.outcome.steps,
             histogram: obs.histogram.map(|h| h.counts),
             history: obs.recorder.map(|r| r.samples),
+            spectra,
         }
     }
 }

@@ -47,6 +47,7 @@ pub fn write(
     dir: &Path,
     file: &SweepFile,
     res: &SweepResults,
+    validation: Option<&super::validation::Validation>,
     started: SystemTime,
     t0: Instant,
 ) -> Result<()> {
@@ -135,6 +136,72 @@ pub fn write(
             edges.clone(),
         )?;
     }
+    // Welch FRFs: [grid..., frequency] arrays and a long table.
+    if let Some(first) = res.variants.iter().find_map(|v| v.spectra.as_ref()) {
+        let nf = first.freqs.len();
+        let mut sshape = shape.clone();
+        sshape.push(nf);
+        put("frf_frequency.npy".into(), &[nf], first.freqs.clone())?;
+        let nan = vec![f64::NAN; nf];
+        for (k, r) in res.responses.iter().enumerate() {
+            let gather = |f: &dyn Fn(&super::results::SpectralFrf) -> Vec<f64>| -> Vec<f64> {
+                res.variants
+                    .iter()
+                    .flat_map(|v| v.spectra.as_ref().map(f).unwrap_or_else(|| nan.clone()))
+                    .collect()
+            };
+            put(
+                format!("h1_gain_{}.npy", r.name()),
+                &sshape,
+                gather(&|s| s.h1[k].iter().map(|h| h.norm()).collect()),
+            )?;
+            put(
+                format!("h1_phase_{}.npy", r.name()),
+                &sshape,
+                gather(&|s| s.h1[k].iter().map(|h| h.arg()).collect()),
+            )?;
+            put(
+                format!("h2_gain_{}.npy", r.name()),
+                &sshape,
+                gather(&|s| s.h2[k].iter().map(|h| h.norm()).collect()),
+            )?;
+            put(
+                format!("coherence_{}.npy", r.name()),
+                &sshape,
+                gather(&|s| s.coherence[k].clone()),
+            )?;
+        }
+        if csv_on {
+            let mut header: Vec<String> = vec!["variant".into()];
+            header.extend(file.axes.iter().map(|a| a.parameter.clone()));
+            header.push("frequency".into());
+            for r in &res.responses {
+                for q in ["h1_gain", "h1_phase", "h2_gain", "coherence"] {
+                    header.push(format!("{q}_{}", r.name()));
+                }
+            }
+            let mut rows = Vec::new();
+            for (i, v) in res.variants.iter().enumerate() {
+                let Some(s) = &v.spectra else { continue };
+                for j in 0..s.freqs.len() {
+                    let mut row = vec![i as f64];
+                    row.extend(file.parameters(i));
+                    row.push(s.freqs[j]);
+                    for k in 0..res.responses.len() {
+                        row.extend([
+                            s.h1[k][j].norm(),
+                            s.h1[k][j].arg(),
+                            s.h2[k][j].norm(),
+                            s.coherence[k][j],
+                        ]);
+                    }
+                    rows.push(row);
+                }
+            }
+            write_csv(&dir.join("frf.csv"), &header, rows)?;
+            files.push("frf.csv".into());
+        }
+    }
     // Long-format table: one row per variant.
     if csv_on {
         let mut header: Vec<String> = vec!["variant".into()];
@@ -198,6 +265,28 @@ pub fn write(
             files.push(name);
         }
     }
+    if let (Some(v), true) = (validation, csv_on) {
+        let mut header = vec!["variant".to_string(), "frequency".to_string()];
+        for a in &v.agreement {
+            for q in [
+                "gain",
+                "analytic_gain",
+                "phase",
+                "analytic_phase",
+                "coherence",
+            ] {
+                header.push(format!("{q}_{}", a.response));
+            }
+        }
+        let rows = v.rows.iter().map(|r| {
+            let mut row = vec![r.variant as f64, r.frequency];
+            row.extend(r.values.iter().flatten());
+            row
+        });
+        write_csv(&dir.join("analytic_comparison.csv"), &header, rows)?;
+        files.push("analytic_comparison.csv".into());
+    }
+    files.extend(super::figures::write(dir, file, res, validation)?);
     let ended = SystemTime::now();
     let steps: u64 = res.variants.iter().map(|v| v.steps).sum();
     let diverged: Vec<usize> = res
@@ -235,6 +324,11 @@ pub fn write(
             "phase": "rad, response relative to road displacement, in (-pi, pi]",
             "tire_force": "dynamic part of the contact force, N; total = static load + dynamic, never negative with lift-off",
         },
+        "analytic_comparison": validation.map(|v| json!({
+            "method": v.method,
+            "band_hz": [v.band.0, v.band.1],
+            "responses": v.agreement,
+        })),
         "files": files,
     });
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Other(e.to_string()))?;

@@ -13,6 +13,7 @@ use crate::model::{
     QuarterCar, ReboundStop, Response, Spring, SpringCurve, Tire,
 };
 use crate::observe::ObserverConfig;
+use crate::spectral::{Detrend, Symmetry, WelchOptions, WindowKind};
 
 /// Everything needed to run one variant, before it becomes a [`Job`].
 #[derive(Debug, Clone)]
@@ -37,6 +38,17 @@ pub struct Plan {
     pub precision: Precision,
     /// Responses to report.
     pub responses: Vec<Response>,
+    /// Welch FRF estimation, if asked.
+    pub spectral: Option<SpectralPlan>,
+}
+
+/// Welch options for a run and the band reported.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectralPlan {
+    /// Options at the output rate.
+    pub options: WelchOptions,
+    /// Reported band `[lo, hi]` (Hz).
+    pub band: (f64, f64),
 }
 
 impl Plan {
@@ -58,6 +70,10 @@ impl Plan {
                 harmonic: self.harmonic,
                 histogram: self.histogram,
                 record,
+                spectral: self
+                    .spectral
+                    .as_ref()
+                    .map(|s| (s.options.clone(), self.responses.clone())),
             },
         })
     }
@@ -198,6 +214,18 @@ pub fn plan(spec: &SweepSpec, src: &Source) -> Result<Plan> {
             ));
         }
     }
+    let measured =
+        ((steps / decimation as u64) as f64 - measure_start * output_rate).max(0.0) as usize + 1;
+    let spectral = match &spec.spectral {
+        Some(s) => Some(spectral(
+            s,
+            output_rate,
+            measured,
+            excitation.max_frequency(),
+            &c,
+        )?),
+        None => None,
+    };
     Ok(Plan {
         car,
         excitation,
@@ -209,7 +237,102 @@ pub fn plan(spec: &SweepSpec, src: &Source) -> Result<Plan> {
         histogram,
         precision: integ.precision,
         responses,
+        spectral,
     })
+}
+
+fn spectral(
+    s: &SpectralSpec,
+    fs: f64,
+    samples: usize,
+    f_max: f64,
+    c: &Checker,
+) -> Result<SpectralPlan> {
+    let se =
+        |field: &'static str| move |e: crate::spectral::SpectralError| c.err(field, e.to_string());
+    let mut o = match s.preset.as_deref() {
+        Some("tfestimate") => {
+            WelchOptions::tfestimate(fs, samples).map_err(se("spectral.preset"))?
+        }
+        Some(other) => {
+            return Err(c.err(
+                "spectral.preset",
+                format!("unknown preset \"{other}\"; known: tfestimate"),
+            ))
+        }
+        None => {
+            let mut o = match s.segment_length {
+                Some(n) => {
+                    WelchOptions::scipy(fs, n).with_window(WindowKind::Hann, Symmetry::Periodic)
+                }
+                None => {
+                    let df = c.positive("spectral.resolution", s.resolution.unwrap_or(0.05))?;
+                    WelchOptions::from_resolution(fs, df).map_err(se("spectral.resolution"))?
+                }
+            };
+            let overlap = s.overlap.unwrap_or(0.5);
+            o = o
+                .with_overlap_fraction(overlap)
+                .map_err(se("spectral.overlap"))?;
+            if let Some(w) = &s.window {
+                let kind = match w.as_str() {
+                    "hann" => WindowKind::Hann,
+                    "hamming" => WindowKind::Hamming,
+                    "boxcar" | "rectangular" => WindowKind::Boxcar,
+                    "flattop" => WindowKind::FlatTop,
+                    _ => {
+                        return Err(c.err(
+                            "spectral.window",
+                            format!(
+                                "unknown window \"{w}\"; known: hann, hamming, boxcar, flattop"
+                            ),
+                        ))
+                    }
+                };
+                let sym = if s.symmetric {
+                    Symmetry::Symmetric
+                } else {
+                    Symmetry::Periodic
+                };
+                o = o.with_window(kind, sym);
+            }
+            if let Some(d) = &s.detrend {
+                o = o.with_detrend(match d.as_str() {
+                    "none" => Detrend::None,
+                    "constant" => Detrend::Constant,
+                    "linear" => Detrend::Linear,
+                    _ => {
+                        return Err(c.err(
+                            "spectral.detrend",
+                            format!("unknown detrend \"{d}\"; known: none, constant, linear"),
+                        ))
+                    }
+                });
+            }
+            if let Some(n) = s.nfft {
+                o = o.with_nfft(n);
+            }
+            o
+        }
+    };
+    o.validate(samples).map_err(|e| {
+        c.err(
+            "spectral",
+            format!("{e} (the measurement window holds {samples} samples at {fs} Hz)"),
+        )
+    })?;
+    o.fs = fs;
+    let band = match s.band {
+        Some([lo, hi]) => {
+            c.non_negative("spectral.band", lo)?;
+            if hi <= lo || !hi.is_finite() {
+                return Err(c.err("spectral.band", format!("needs lo < hi (got [{lo}, {hi}])")));
+            }
+            (lo, hi)
+        }
+        None => (0.0, f_max),
+    };
+    Ok(SpectralPlan { options: o, band })
 }
 
 fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
@@ -430,6 +553,7 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
     };
     let measure_start =
         c.non_negative("excitation.measure_start", e.measure_start.unwrap_or(0.0))?;
+    let tail = c.non_negative("excitation.tail", e.tail.unwrap_or(0.0))?;
     Ok(match e.kind {
         ExcitationKind::SteppedSine => {
             let a = amplitude(None)?;
@@ -486,7 +610,7 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
             )?;
             let mut chirp = CompositeChirp::linear(a, f0, f1, d);
             chirp.segments[0].taper = c.non_negative("excitation.taper", e.taper.unwrap_or(0.0))?;
-            (Excitation::Chirp(chirp), d, measure_start, None)
+            (Excitation::Chirp(chirp), d + tail, measure_start, None)
         }
         ExcitationKind::CompositeChirp => {
             let segs = e.segments.as_ref().ok_or_else(|| {
@@ -524,19 +648,19 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
             }
             let chirp = CompositeChirp { segments: out };
             let d = chirp.duration();
-            (Excitation::Chirp(chirp), d, measure_start, None)
+            (Excitation::Chirp(chirp), d + tail, measure_start, None)
         }
         ExcitationKind::PaperChirp => {
             let scale = c.positive("excitation.time_scale", e.time_scale.unwrap_or(1.0))?;
             let chirp = CompositeChirp::paper(amplitude(None)?, scale);
             let d = chirp.duration();
-            (Excitation::Chirp(chirp), d, measure_start, None)
+            (Excitation::Chirp(chirp), d + tail, measure_start, None)
         }
         ExcitationKind::Eusama => {
             let d = c.positive("excitation.duration", e.duration.unwrap_or(25.0))?;
             let chirp =
                 CompositeChirp::eusama(amplitude(Some(0.003))?, d, e.run_down.unwrap_or(false));
-            (Excitation::Chirp(chirp), d, measure_start, None)
+            (Excitation::Chirp(chirp), d + tail, measure_start, None)
         }
         ExcitationKind::Iso8608 => {
             let letter = e.class.as_deref().ok_or_else(|| {

@@ -33,6 +33,45 @@ pub struct SweepSpec {
     /// What to write.
     #[serde(default)]
     pub outputs: OutputsSpec,
+    /// Welch FRF estimation (H1, H2, coherence) of every reported response against the road,
+    /// accumulated while the run integrates; omit for none.
+    #[serde(default)]
+    pub spectral: Option<SpectralSpec>,
+}
+
+/// `[spectral]`: Welch cross-spectra as `scipy.signal.csd` / MATLAB `tfestimate` compute them,
+/// at the output rate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpectralSpec {
+    /// `"tfestimate"` reproduces MATLAB's defaults (symmetric Hamming, 8 segments, 50 %
+    /// overlap, nfft = max(256, 2^nextpow2)); omit for the options below.
+    #[serde(default)]
+    pub preset: Option<String>,
+    /// Frequency resolution (Hz): segment length = output_rate / resolution. Default 0.05.
+    #[serde(default)]
+    pub resolution: Option<f64>,
+    /// Segment length (samples); overrides `resolution`.
+    #[serde(default)]
+    pub segment_length: Option<usize>,
+    /// Overlap of segments (fraction in [0, 1)), default 0.5.
+    #[serde(default)]
+    pub overlap: Option<f64>,
+    /// FFT length (samples, ≥ segment length) for zero padding; default the segment length.
+    #[serde(default)]
+    pub nfft: Option<usize>,
+    /// `"hann"` (default), `"hamming"`, `"boxcar"`, `"flattop"`.
+    #[serde(default)]
+    pub window: Option<String>,
+    /// Symmetric window instead of periodic (scipy's default is periodic), default false.
+    #[serde(default)]
+    pub symmetric: bool,
+    /// `"constant"` (default), `"linear"` or `"none"`, per segment.
+    #[serde(default)]
+    pub detrend: Option<String>,
+    /// Frequency band written (Hz), default `[0, highest input frequency]`.
+    #[serde(default)]
+    pub band: Option<[f64; 2]>,
 }
 
 /// `[vehicle]`.
@@ -318,6 +357,10 @@ pub struct ExcitationSpec {
     /// Segments of a composite chirp.
     #[serde(default)]
     pub segments: Option<Vec<SegmentSpec>>,
+    /// Rest after the last chirp segment (s), recorded and analysed, default 0: lets the last
+    /// frequencies reach the middle of a Welch segment instead of its tapered end.
+    #[serde(default)]
+    pub tail: Option<f64>,
     /// Time scale of the paper's chirp (1 = 580 s), default 1.
     #[serde(default)]
     pub time_scale: Option<f64>,
@@ -442,7 +485,11 @@ pub struct OutputsSpec {
     /// Deflection histogram: `{ bins, min, max }` (m).
     #[serde(default)]
     pub histogram: Option<HistogramSpec>,
-    /// File formats: `"npy"`, `"csv"`; default both.
+    /// Band (Hz) over which a linear model's estimated FRFs are compared with the analytic
+    /// ones (worst errors printed and written to `analytic_comparison.csv`); default all.
+    #[serde(default)]
+    pub compare_band: Option<[f64; 2]>,
+    /// File formats: `"npy"`, `"csv"`, `"png"`, `"svg"`; default all four.
     #[serde(default = "default_formats")]
     pub formats: Vec<String>,
 }
@@ -453,6 +500,7 @@ impl Default for OutputsSpec {
             responses: default_responses(),
             record: vec![],
             histogram: None,
+            compare_band: None,
             formats: default_formats(),
         }
     }
@@ -466,7 +514,7 @@ fn default_responses() -> Vec<String> {
 }
 
 fn default_formats() -> Vec<String> {
-    vec!["npy".into(), "csv".into()]
+    vec!["npy".into(), "csv".into(), "png".into(), "svg".into()]
 }
 
 /// `outputs.histogram`.

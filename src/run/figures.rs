@@ -1,0 +1,296 @@
+//! The figures of a run directory: Bode overlays of the Welch FRFs (with the analytic FRF when
+//! the model is linear), gain heat maps over two axes, gain curves of a frequency axis, and
+//! deflection PDFs. PNG and SVG as the file's `formats` ask.
+
+use super::validation::Validation;
+use super::SweepResults;
+use crate::analytic::{self, LinearQuarterCar};
+use crate::error::Result;
+use crate::plot::{self, BodePlot, Format, HeatMap, LinePlot, LineStyle, Output, Series, XySeries};
+use crate::sweep::SweepFile;
+use std::path::Path;
+
+/// At most this many variants are overlaid in one Bode plot or PDF plot.
+const MAX_OVERLAY: usize = 8;
+
+fn label(file: &SweepFile, i: usize) -> String {
+    if file.axes.is_empty() {
+        return "simulated".into();
+    }
+    file.axes
+        .iter()
+        .zip(file.parameters(i))
+        .map(|(a, v)| {
+            format!(
+                "{} = {}",
+                a.parameter.rsplit('.').next().unwrap_or(""),
+                fmt_value(v)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn fmt_value(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-2 || v.abs() >= 1e4) {
+        format!("{v:.3e}")
+    } else {
+        format!("{:.4}", v)
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
+    }
+}
+
+/// Evenly spread indices, at most `n` of `0..len`.
+fn spread(len: usize, n: usize) -> Vec<usize> {
+    if len <= n {
+        return (0..len).collect();
+    }
+    (0..n).map(|k| k * (len - 1) / (n - 1)).collect()
+}
+
+/// Writes every figure that fits the run; returns the file names.
+pub fn write(
+    dir: &Path,
+    file: &SweepFile,
+    res: &SweepResults,
+    validation: Option<&Validation>,
+) -> Result<Vec<String>> {
+    let fm = &file.spec.outputs.formats;
+    let formats: Vec<Format> = [("png", Format::Png), ("svg", Format::Svg)]
+        .iter()
+        .filter(|(n, _)| fm.iter().any(|f| f == n))
+        .map(|&(_, f)| f)
+        .collect();
+    if formats.is_empty() {
+        return Ok(vec![]);
+    }
+    let out = |stem: &str| Output::new(dir.join(stem)).formats(&formats);
+    let mut written = Vec::new();
+    let mut record = |paths: Vec<std::path::PathBuf>| {
+        written.extend(
+            paths
+                .iter()
+                .filter_map(|p| p.file_name())
+                .map(|n| n.to_string_lossy().into_owned()),
+        )
+    };
+    let name = &file.spec.name;
+    // Welch FRFs, overlaid per response.
+    let with_spectra: Vec<usize> = (0..res.variants.len())
+        .filter(|&i| res.variants[i].spectra.is_some())
+        .collect();
+    if !with_spectra.is_empty() {
+        let pick: Vec<usize> = spread(with_spectra.len(), MAX_OVERLAY)
+            .into_iter()
+            .map(|k| with_spectra[k])
+            .collect();
+        for (k, r) in res.responses.iter().enumerate() {
+            let mut series = Vec::new();
+            for &i in &pick {
+                let s = res.variants[i]
+                    .spectra
+                    .as_ref()
+                    .expect("picked with spectra");
+                series.push(
+                    Series::new(
+                        format!("H1, {}", label(file, i)),
+                        s.freqs.clone(),
+                        s.h1[k].iter().map(|h| h.norm()).collect(),
+                    )
+                    .phase(s.h1[k].iter().map(|h| h.arg()).collect()),
+                );
+            }
+            let first = res.variants[pick[0]].spectra.as_ref().expect("picked");
+            if let (Some(lin), Some(a)) = (
+                LinearQuarterCar::from_car(&res.plans[pick[0]].car),
+                analytic::Response::from_model(*r),
+            ) {
+                let f: Vec<f64> = first.freqs.iter().copied().filter(|&f| f > 0.0).collect();
+                let h: Vec<_> = f.iter().map(|&f| analytic::frf(&lin, a, f)).collect();
+                series.push(
+                    Series::new("analytic", f, h.iter().map(|h| h.norm()).collect())
+                        .phase(h.iter().map(|h| h.arg()).collect())
+                        .style(LineStyle::Dashed),
+                );
+            }
+            record(plot::bode(
+                out(&format!("bode_{}", r.name())),
+                &BodePlot {
+                    title: format!("{name}: {} / road displacement", r.name()),
+                    x_label: "Frequency [Hz]".into(),
+                    gain_label: format!("Gain [{}]", r.frf_unit()),
+                    series,
+                    log_gain: true,
+                },
+            )?);
+        }
+        let s = first_spectra(res, &with_spectra);
+        let series = res
+            .responses
+            .iter()
+            .enumerate()
+            .map(|(k, r)| XySeries::new(r.name(), s.freqs.clone(), s.coherence[k].clone()))
+            .collect();
+        record(plot::lines(
+            out("coherence"),
+            &LinePlot {
+                title: format!("{name}: coherence, {}", label(file, with_spectra[0])),
+                x_label: "Frequency [Hz]".into(),
+                y_label: "Magnitude-squared coherence [1]".into(),
+                series,
+                log_x: true,
+                log_y: false,
+            },
+        )?);
+    }
+    // First-harmonic maps.
+    let has_frf = res
+        .variants
+        .first()
+        .map(|v| !v.frf.is_empty())
+        .unwrap_or(false);
+    if has_frf && file.axes.len() == 2 {
+        let (ya, xa) = (&file.axes[0], &file.axes[1]);
+        let log = |v: &[f64]| v.iter().all(|&x| x > 0.0) && v[v.len() - 1] / v[0] > 20.0;
+        for (k, r) in res.responses.iter().enumerate() {
+            let z: Vec<f64> = res.variants.iter().map(|v| v.frf[k].norm()).collect();
+            record(plot::heatmap(
+                out(&format!("map_gain_{}", r.name())),
+                &HeatMap {
+                    title: format!("{name}: first-harmonic gain of {}", r.name()),
+                    x: xa.values.clone(),
+                    y: ya.values.clone(),
+                    z: z.clone(),
+                    x_label: axis_label(&xa.parameter),
+                    y_label: axis_label(&ya.parameter),
+                    z_label: format!("Gain [{}]", r.frf_unit()),
+                    log_x: log(&xa.values),
+                    log_y: log(&ya.values),
+                    log_z: true,
+                },
+            )?);
+            let nx = xa.values.len();
+            let series = spread(ya.values.len(), 6)
+                .into_iter()
+                .map(|j| {
+                    Series::new(
+                        format!(
+                            "{} = {}",
+                            ya.parameter.rsplit('.').next().unwrap_or(""),
+                            fmt_value(ya.values[j])
+                        ),
+                        xa.values.clone(),
+                        z[j * nx..(j + 1) * nx].to_vec(),
+                    )
+                    .phase(
+                        res.variants[j * nx..(j + 1) * nx]
+                            .iter()
+                            .map(|v| v.frf[k].arg())
+                            .collect(),
+                    )
+                })
+                .collect();
+            if xa.parameter == "excitation.frequency" {
+                record(plot::bode(
+                    out(&format!("bode_{}", r.name())),
+                    &BodePlot {
+                        title: format!("{name}: {} at selected {}", r.name(), ya.parameter),
+                        x_label: "Frequency [Hz]".into(),
+                        gain_label: format!("Gain [{}]", r.frf_unit()),
+                        series,
+                        log_gain: true,
+                    },
+                )?);
+            }
+        }
+    } else if has_frf && file.axes.len() == 1 && file.axes[0].parameter == "excitation.frequency" {
+        let f = file.axes[0].values.clone();
+        for (k, r) in res.responses.iter().enumerate() {
+            let mut series = vec![Series::new(
+                "stepped sine",
+                f.clone(),
+                res.variants.iter().map(|v| v.frf[k].norm()).collect(),
+            )
+            .phase(res.variants.iter().map(|v| v.frf[k].arg()).collect())
+            .style(LineStyle::Markers)];
+            if let (Some(lin), Some(a)) = (
+                LinearQuarterCar::from_car(&res.plans[0].car),
+                analytic::Response::from_model(*r),
+            ) {
+                let h: Vec<_> = f.iter().map(|&f| analytic::frf(&lin, a, f)).collect();
+                series.push(
+                    Series::new("analytic", f.clone(), h.iter().map(|h| h.norm()).collect())
+                        .phase(h.iter().map(|h| h.arg()).collect())
+                        .style(LineStyle::Dashed),
+                );
+            }
+            record(plot::bode(
+                out(&format!("bode_{}", r.name())),
+                &BodePlot {
+                    title: format!("{name}: {} / road displacement", r.name()),
+                    x_label: "Frequency [Hz]".into(),
+                    gain_label: format!("Gain [{}]", r.frf_unit()),
+                    series,
+                    log_gain: true,
+                },
+            )?);
+        }
+    }
+    // Deflection PDFs.
+    if let Some(edges) = &res.histogram_edges {
+        let centres: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+        let w = edges[1] - edges[0];
+        let pick = if file.axes.len() == 2 {
+            // one curve per value of the first axis (amplitude), at the last-axis value with
+            // the widest spread of deflection
+            let nx = file.axes[1].values.len();
+            spread(file.axes[0].values.len(), 6)
+                .into_iter()
+                .map(|j| j * nx + nx / 2)
+                .collect()
+        } else {
+            spread(res.variants.len(), MAX_OVERLAY)
+        };
+        let series = pick
+            .iter()
+            .filter_map(|&i| {
+                let c = res.variants[i].histogram.as_ref()?;
+                let total: u64 = c.iter().sum::<u64>().max(1);
+                Some(XySeries::new(
+                    label(file, i),
+                    centres.iter().map(|x| x * 1000.0).collect(),
+                    c.iter()
+                        .map(|&n| n as f64 / (total as f64 * w * 1000.0))
+                        .collect(),
+                ))
+            })
+            .collect();
+        record(plot::lines(
+            out("deflection_pdf"),
+            &LinePlot {
+                title: format!("{name}: suspension deflection (compression positive)"),
+                x_label: "Deflection [mm]".into(),
+                y_label: "Probability density [1/mm]".into(),
+                series,
+                log_x: false,
+                log_y: false,
+            },
+        )?);
+    }
+    let _ = validation;
+    Ok(written)
+}
+
+fn first_spectra<'a>(res: &'a SweepResults, with: &[usize]) -> &'a super::results::SpectralFrf {
+    res.variants[with[0]].spectra.as_ref().expect("has spectra")
+}
+
+fn axis_label(p: &str) -> String {
+    match p {
+        "excitation.frequency" => "Frequency [Hz]".into(),
+        "excitation.amplitude" => "Road amplitude [m]".into(),
+        other => other.to_string(),
+    }
+}
