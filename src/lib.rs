@@ -13,6 +13,7 @@
 //! - [`output`]: run directories, `.npy`, CSV and manifests, written atomically.
 
 pub mod analytic;
+pub mod commands;
 pub mod engine;
 pub mod error;
 pub mod excitation;

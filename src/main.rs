@@ -40,6 +40,67 @@ enum Command {
     },
     /// Print the embedded default sweep file (a starting point to copy).
     Default,
+    /// Analytic FRF (Bode data and plots) of a sweep file's quarter car: exact when the model is
+    /// linear, linearised about static equilibrium otherwise.
+    Analytic {
+        /// Sweep file (TOML); the embedded default when omitted.
+        file: Option<PathBuf>,
+        /// Output directory (default: the file's output with `-analytic` appended).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Lowest frequency (Hz).
+        #[arg(long, default_value_t = 0.1)]
+        fmin: f64,
+        /// Highest frequency (Hz).
+        #[arg(long, default_value_t = 50.0)]
+        fmax: f64,
+        /// Log-spaced frequencies.
+        #[arg(long, default_value_t = 500)]
+        points: usize,
+    },
+    /// Estimate H1, H2 and coherence from measured time histories (CSV with a header, or .npy
+    /// with columns named 0, 1, ...).
+    Estimate {
+        /// The file of time histories.
+        #[arg(long)]
+        input: PathBuf,
+        /// Column of the excitation (e.g. road or actuator displacement).
+        #[arg(long)]
+        input_column: String,
+        /// Column(s) of the responses; repeat the flag for several.
+        #[arg(long, required = true)]
+        output_column: Vec<String>,
+        /// Sample rate (Hz).
+        #[arg(long)]
+        fs: f64,
+        /// Output directory.
+        #[arg(long, default_value = "out/estimate")]
+        out: PathBuf,
+        /// `tfestimate` for MATLAB's defaults; otherwise the options below.
+        #[arg(long)]
+        preset: Option<String>,
+        /// Frequency resolution (Hz); segment length = fs / resolution [default 0.05].
+        #[arg(long)]
+        resolution: Option<f64>,
+        /// Segment length (samples); overrides --resolution.
+        #[arg(long)]
+        segment_length: Option<usize>,
+        /// Segment overlap (fraction in [0, 1)) [default 0.5].
+        #[arg(long)]
+        overlap: Option<f64>,
+        /// FFT length (samples, zero padding).
+        #[arg(long)]
+        nfft: Option<usize>,
+        /// hann, hamming, boxcar, flattop [default hann].
+        #[arg(long)]
+        window: Option<String>,
+        /// Symmetric window instead of periodic.
+        #[arg(long)]
+        symmetric: bool,
+        /// none, constant, linear [default constant].
+        #[arg(long)]
+        detrend: Option<String>,
+    },
 }
 
 fn load(file: &Option<PathBuf>) -> Result<SweepFile> {
@@ -157,6 +218,77 @@ fn real_main() -> Result<()> {
             );
         }
         Command::Default => print!("{}", frfsweep::sweep::DEFAULT_SWEEP),
+        Command::Analytic {
+            file,
+            out,
+            fmin,
+            fmax,
+            points,
+        } => {
+            let f = load(&file)?;
+            let r = frfsweep::commands::analytic::run(
+                &f,
+                &frfsweep::commands::analytic::AnalyticOptions {
+                    out,
+                    f_min: fmin,
+                    f_max: fmax,
+                    points,
+                },
+            )?;
+            println!(
+                "{} model: body {:.3} Hz (zeta {:.3}), wheel hop {:.3} Hz (zeta {:.3}); wrote {}",
+                if r.exact { "linear" } else { "linearised" },
+                r.natural_frequencies_hz[0],
+                r.damping_ratios[0],
+                r.natural_frequencies_hz[1],
+                r.damping_ratios[1],
+                r.out_dir.display()
+            );
+        }
+        Command::Estimate {
+            input,
+            input_column,
+            output_column,
+            fs,
+            out,
+            preset,
+            resolution,
+            segment_length,
+            overlap,
+            nfft,
+            window,
+            symmetric,
+            detrend,
+        } => {
+            let spectral = frfsweep::sweep::spec::SpectralSpec {
+                preset,
+                resolution,
+                segment_length,
+                overlap,
+                nfft,
+                window,
+                symmetric,
+                detrend,
+                band: None,
+            };
+            let frfs = frfsweep::commands::estimate::run(
+                &frfsweep::commands::estimate::EstimateOptions {
+                    input,
+                    input_column,
+                    output_columns: output_column.clone(),
+                    fs,
+                    spectral,
+                    out: out.clone(),
+                    formats: vec!["png".into(), "svg".into()],
+                },
+            )?;
+            println!(
+                "{} frequencies, {} segments; wrote {}",
+                frfs[0].freqs.len(),
+                frfs[0].n_segments,
+                out.display()
+            );
+        }
     }
     Ok(())
 }

@@ -32,6 +32,8 @@ pub fn format_number(v: f64) -> String {
     if v.is_nan() {
         "nan".into()
     } else {
-        format!("{v}")
+        // Debug formatting is the shortest round-trip form, with an exponent for very small
+        // and very large magnitudes (`9.42e-9`, not 26 digits of zeros).
+        format!("{v:?}")
     }
 }

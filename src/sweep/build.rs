@@ -248,80 +248,8 @@ fn spectral(
     f_max: f64,
     c: &Checker,
 ) -> Result<SpectralPlan> {
-    let se =
-        |field: &'static str| move |e: crate::spectral::SpectralError| c.err(field, e.to_string());
-    let mut o = match s.preset.as_deref() {
-        Some("tfestimate") => {
-            WelchOptions::tfestimate(fs, samples).map_err(se("spectral.preset"))?
-        }
-        Some(other) => {
-            return Err(c.err(
-                "spectral.preset",
-                format!("unknown preset \"{other}\"; known: tfestimate"),
-            ))
-        }
-        None => {
-            let mut o = match s.segment_length {
-                Some(n) => {
-                    WelchOptions::scipy(fs, n).with_window(WindowKind::Hann, Symmetry::Periodic)
-                }
-                None => {
-                    let df = c.positive("spectral.resolution", s.resolution.unwrap_or(0.05))?;
-                    WelchOptions::from_resolution(fs, df).map_err(se("spectral.resolution"))?
-                }
-            };
-            let overlap = s.overlap.unwrap_or(0.5);
-            o = o
-                .with_overlap_fraction(overlap)
-                .map_err(se("spectral.overlap"))?;
-            if let Some(w) = &s.window {
-                let kind = match w.as_str() {
-                    "hann" => WindowKind::Hann,
-                    "hamming" => WindowKind::Hamming,
-                    "boxcar" | "rectangular" => WindowKind::Boxcar,
-                    "flattop" => WindowKind::FlatTop,
-                    _ => {
-                        return Err(c.err(
-                            "spectral.window",
-                            format!(
-                                "unknown window \"{w}\"; known: hann, hamming, boxcar, flattop"
-                            ),
-                        ))
-                    }
-                };
-                let sym = if s.symmetric {
-                    Symmetry::Symmetric
-                } else {
-                    Symmetry::Periodic
-                };
-                o = o.with_window(kind, sym);
-            }
-            if let Some(d) = &s.detrend {
-                o = o.with_detrend(match d.as_str() {
-                    "none" => Detrend::None,
-                    "constant" => Detrend::Constant,
-                    "linear" => Detrend::Linear,
-                    _ => {
-                        return Err(c.err(
-                            "spectral.detrend",
-                            format!("unknown detrend \"{d}\"; known: none, constant, linear"),
-                        ))
-                    }
-                });
-            }
-            if let Some(n) = s.nfft {
-                o = o.with_nfft(n);
-            }
-            o
-        }
-    };
-    o.validate(samples).map_err(|e| {
-        c.err(
-            "spectral",
-            format!("{e} (the measurement window holds {samples} samples at {fs} Hz)"),
-        )
-    })?;
-    o.fs = fs;
+    let o = welch_options(s, fs, samples)
+        .map_err(|(field, reason)| c.err(&format!("spectral.{field}"), reason))?;
     let band = match s.band {
         Some([lo, hi]) => {
             c.non_negative("spectral.band", lo)?;
@@ -705,4 +633,90 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
             (Excitation::Random(road), d, measure_start, None)
         }
     })
+}
+
+/// Welch options from a `[spectral]` table (or the `estimate` command's flags) for a signal of
+/// `samples` samples at `fs` (Hz). An error names the key (`resolution`, `window`, ...) and why.
+pub fn welch_options(
+    s: &SpectralSpec,
+    fs: f64,
+    samples: usize,
+) -> std::result::Result<WelchOptions, (&'static str, String)> {
+    let se = |field: &'static str| move |e: crate::spectral::SpectralError| (field, e.to_string());
+    let o = match s.preset.as_deref() {
+        Some("tfestimate") => WelchOptions::tfestimate(fs, samples).map_err(se("preset"))?,
+        Some(other) => {
+            return Err((
+                "preset",
+                format!("unknown preset \"{other}\"; known: tfestimate"),
+            ))
+        }
+        None => {
+            let mut o = match s.segment_length {
+                Some(n) => {
+                    WelchOptions::scipy(fs, n).with_window(WindowKind::Hann, Symmetry::Periodic)
+                }
+                None => {
+                    let df = s.resolution.unwrap_or(0.05);
+                    if !(df > 0.0 && df.is_finite()) {
+                        return Err(("resolution", format!("must be positive (got {df})")));
+                    }
+                    WelchOptions::from_resolution(fs, df).map_err(se("resolution"))?
+                }
+            };
+            o = o
+                .with_overlap_fraction(s.overlap.unwrap_or(0.5))
+                .map_err(se("overlap"))?;
+            if let Some(w) = &s.window {
+                let kind = match w.as_str() {
+                    "hann" => WindowKind::Hann,
+                    "hamming" => WindowKind::Hamming,
+                    "boxcar" | "rectangular" => WindowKind::Boxcar,
+                    "flattop" => WindowKind::FlatTop,
+                    _ => {
+                        return Err((
+                            "window",
+                            format!(
+                                "unknown window \"{w}\"; known: hann, hamming, boxcar, flattop"
+                            ),
+                        ))
+                    }
+                };
+                let sym = if s.symmetric {
+                    Symmetry::Symmetric
+                } else {
+                    Symmetry::Periodic
+                };
+                o = o.with_window(kind, sym);
+            }
+            if let Some(d) = &s.detrend {
+                o = o.with_detrend(match d.as_str() {
+                    "none" => Detrend::None,
+                    "constant" => Detrend::Constant,
+                    "linear" => Detrend::Linear,
+                    _ => {
+                        return Err((
+                            "detrend",
+                            format!("unknown detrend \"{d}\"; known: none, constant, linear"),
+                        ))
+                    }
+                });
+            }
+            if let Some(n) = s.nfft {
+                o = o.with_nfft(n);
+            }
+            o
+        }
+    };
+    o.validate(samples).map_err(|e| {
+        (
+            match (s.preset.is_some(), s.segment_length.is_some()) {
+                (true, _) => "preset",
+                (false, true) => "segment_length",
+                (false, false) => "resolution",
+            },
+            format!("{e} (the signal holds {samples} samples at {fs} Hz)"),
+        )
+    })?;
+    Ok(o)
 }
