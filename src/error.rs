@@ -67,6 +67,16 @@ pub enum Error {
     /// Drawing or writing a figure.
     #[error(transparent)]
     Plot(#[from] crate::plot::PlotError),
+    /// The run was asked to stop (Ctrl-C) and stopped after a finished batch.
+    #[error("interrupted: {done} of {total} batches are finished in {dir}; `frfsweep run FILE --resume --out {dir}` continues", dir = dir.display())]
+    Interrupted {
+        /// The run directory.
+        dir: PathBuf,
+        /// Batches finished.
+        done: usize,
+        /// Batches of this run (or shard).
+        total: usize,
+    },
     /// Anything else with a message.
     #[error("{0}")]
     Other(String),

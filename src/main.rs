@@ -29,14 +29,43 @@ enum Command {
         /// No progress output.
         #[arg(long)]
         quiet: bool,
-        /// Variants per batch (memory grows with it).
+        /// Variants per batch (memory grows with it; batches are the unit of --resume).
         #[arg(long, default_value_t = 4096)]
         batch_size: usize,
+        /// Continue an interrupted run in the output directory from its last finished batch.
+        #[arg(long)]
+        resume: bool,
+        /// Run shard I of N (0-based), e.g. `--shard $SLURM_ARRAY_TASK_ID/16`; join the shard
+        /// directories with `frfsweep merge`.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
     },
     /// Validate a sweep file and print what a run would take, without running it.
     Check {
         /// Sweep file (TOML); the embedded default when omitted.
         file: Option<PathBuf>,
+    },
+    /// Join the directories of `run --shard I/N` into one run directory.
+    Merge {
+        /// The shard directories (all N of them).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// The merged run directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Compare two run directories array by array; exit 1 beyond tolerance.
+    Compare {
+        /// Run directory A.
+        a: PathBuf,
+        /// Run directory B (the reference: relative differences are taken against it).
+        b: PathBuf,
+        /// Relative tolerance.
+        #[arg(long, default_value_t = 1e-6)]
+        rtol: f64,
+        /// Absolute tolerance (in each array's unit).
+        #[arg(long, default_value_t = 0.0)]
+        atol: f64,
     },
     /// Print the embedded default sweep file (a starting point to copy).
     Default,
@@ -103,6 +132,39 @@ enum Command {
     },
 }
 
+fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("\"{s}\": expected I/N, e.g. 3/16"))?;
+    let i: usize = i
+        .trim()
+        .parse()
+        .map_err(|_| format!("\"{s}\": I is not a number"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("\"{s}\": N is not a number"))?;
+    if n == 0 || i >= n {
+        return Err(format!("\"{s}\": need 0 <= I < N"));
+    }
+    Ok((i, n))
+}
+
+/// First Ctrl-C: finish and record the batch in flight, then stop (resumable). Second: abandon it.
+fn install_ctrl_c() {
+    let _ = ctrlc::set_handler(|| {
+        static PRESSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+        if PRESSED.swap(true, std::sync::atomic::Ordering::SeqCst) {
+            eprintln!(
+                "\nabandoning the batch in flight (finished batches are kept; --resume continues)"
+            );
+            std::process::exit(130);
+        }
+        eprintln!("\nstopping after the batch in flight (Ctrl-C again to abandon it)");
+        frfsweep::run::request_stop();
+    });
+}
+
 fn load(file: &Option<PathBuf>) -> Result<SweepFile> {
     Ok(match file {
         Some(p) => SweepFile::load(p)?,
@@ -129,13 +191,18 @@ fn real_main() -> Result<()> {
             out,
             quiet,
             batch_size,
+            resume,
+            shard,
         } => {
             let f = load(&file)?;
             let opts = RunOptions {
                 out,
                 quiet,
                 batch_size,
+                resume,
+                shard: shard.unwrap_or((0, 1)),
             };
+            install_ctrl_c();
             let s = run::run(&f, &opts).with_context(|| format!("running {}", f.source.name))?;
             if let Some(v) = &s.validation {
                 println!(
@@ -218,6 +285,51 @@ fn real_main() -> Result<()> {
             );
         }
         Command::Default => print!("{}", frfsweep::sweep::DEFAULT_SWEEP),
+        Command::Merge { shards, out } => {
+            let s = frfsweep::commands::merge::merge(&shards, &out)?;
+            println!(
+                "merged {} shards: {} variants; wrote {}",
+                shards.len(),
+                s.variants,
+                s.out_dir.display()
+            );
+        }
+        Command::Compare { a, b, rtol, atol } => {
+            let c = frfsweep::commands::compare::compare(&a, &b, rtol, atol)?;
+            println!(
+                "{:<40} {:>9} {:>11} {:>11} {:>11} {:>6}  worst at",
+                "array", "values", "max |a-b|", "max rel", "median rel", "over"
+            );
+            for d in &c.arrays {
+                println!(
+                    "{:<40} {:>9} {:>11.3e} {:>11.3e} {:>11.3e} {:>6}  {:?}{}",
+                    d.name,
+                    d.compared,
+                    d.max_abs,
+                    d.max_rel,
+                    d.median_rel,
+                    d.violations,
+                    d.worst_coords,
+                    if d.nan_mismatch > 0 {
+                        format!(" ({} NaN in one run only)", d.nan_mismatch)
+                    } else {
+                        String::new()
+                    }
+                );
+            }
+            for n in &c.only_in_one {
+                println!("{n}: in one run only");
+            }
+            for n in &c.shape_mismatch {
+                println!("shape differs: {n}");
+            }
+            if c.passed() {
+                println!("PASS: every array within rtol {rtol:e}, atol {atol:e}");
+            } else {
+                println!("FAIL: differences beyond rtol {rtol:e}, atol {atol:e}");
+                std::process::exit(1);
+            }
+        }
         Command::Analytic {
             file,
             out,

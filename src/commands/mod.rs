@@ -2,7 +2,9 @@
 //! writes its directory; `main.rs` only parses flags.
 
 pub mod analytic;
+pub mod compare;
 pub mod estimate;
+pub mod merge;
 
 use crate::plot::Format;
 

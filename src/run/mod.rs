@@ -2,18 +2,21 @@
 //! metrics as it finishes, write the run directory.
 
 pub mod figures;
+pub mod progress;
 pub mod results;
+pub mod store;
 pub mod validation;
 pub mod writer;
 
 pub use results::VariantMetrics;
 
 use crate::engine::{CpuEngine, Engine, Job};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::Response;
 use crate::sweep::{Plan, SweepFile};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// How to run.
@@ -25,6 +28,10 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Variants integrated per batch (memory is proportional to it).
     pub batch_size: usize,
+    /// Continue a run directory from its last finished batch.
+    pub resume: bool,
+    /// Run only shard `I` of `N` (batches with index mod N = I).
+    pub shard: (usize, usize),
 }
 
 impl Default for RunOptions {
@@ -33,6 +40,8 @@ impl Default for RunOptions {
             out: None,
             quiet: false,
             batch_size: 4096,
+            resume: false,
+            shard: (0, 1),
         }
     }
 }
@@ -92,10 +101,10 @@ pub fn plans(file: &SweepFile) -> Result<Vec<Plan>> {
 /// Replaces random-road inputs by tables on the half-step grid, one table per distinct road
 /// shared by every variant that drives it (a 300-harmonic road costs 600 `sin_cos` per step
 /// evaluated directly).
-pub fn tabulate_roads(plans: &mut [Plan]) {
-    use crate::excitation::{Excitation, RandomRoad, SampledRoad};
+pub fn tabulate_roads(plans: &mut [Plan], roads: &mut RoadCache) {
+    use crate::excitation::Excitation;
     use std::sync::Arc;
-    let mut cache: Vec<(RandomRoad, f64, u64, Arc<SampledRoad>)> = Vec::new();
+    let cache = &mut roads.roads;
     for p in plans.iter_mut() {
         if let Excitation::Random(r) = &p.excitation {
             let found = cache
@@ -118,71 +127,227 @@ pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
     simulate_on(&engine, file, opts)
 }
 
-/// Integrates every variant of `file` on `engine`, batch by batch.
+/// Integrates every variant of `file` on `engine`, batch by batch, keeping the results in
+/// memory (for studies and tests; [`run_on`] writes a run directory instead).
 pub fn simulate_on(
     engine: &dyn Engine,
     file: &SweepFile,
     opts: &RunOptions,
 ) -> Result<SweepResults> {
-    let mut plans = plans(file)?;
-    tabulate_roads(&mut plans);
-    let responses = plans[0].responses.clone();
-    let band = plans[0]
-        .spectral
-        .as_ref()
-        .map(|s| s.band)
-        .unwrap_or((0.0, 0.0));
     let record: std::collections::HashSet<usize> =
         file.spec.outputs.record.iter().copied().collect();
-    let mut variants = Vec::with_capacity(plans.len());
+    let mut roads = RoadCache::default();
+    let mut variants = Vec::with_capacity(file.len());
     let start = Instant::now();
     let batch = opts.batch_size.max(1);
-    for (b, chunk) in plans.chunks(batch).enumerate() {
-        let base = b * batch;
-        let jobs: Vec<Job> = chunk
-            .iter()
-            .enumerate()
-            .map(|(k, p)| p.job(record.contains(&(base + k))))
-            .collect::<Result<_>>()?;
-        let out: Vec<VariantMetrics> = engine
-            .run(&jobs)?
-            .into_par_iter()
-            .map(|r| VariantMetrics::from_result(r, &responses, band))
-            .collect();
-        variants.extend(out);
-        if !opts.quiet {
-            let el = start.elapsed().as_secs_f64();
-            eprintln!(
-                "{}: {}/{} variants, {:.1} s",
-                file.spec.name,
-                variants.len(),
-                plans.len(),
-                el
-            );
-        }
+    for lo in (0..file.len()).step_by(batch) {
+        let hi = (lo + batch).min(file.len());
+        variants.extend(run_batch(engine, file, lo..hi, &record, &mut roads)?);
     }
-    let histogram_edges = plans[0]
-        .histogram
-        .map(|(n, lo, hi)| crate::observe::Histogram::new(n, lo, hi).edges());
+    let integrate_seconds = start.elapsed().as_secs_f64();
+    let plans = plans(file)?;
     Ok(SweepResults {
-        responses,
-        variants,
-        histogram_edges,
+        responses: plans[0].responses.clone(),
+        histogram_edges: plans[0]
+            .histogram
+            .map(|(n, lo, hi)| crate::observe::Histogram::new(n, lo, hi).edges()),
         engine: engine.name(),
-        integrate_seconds: start.elapsed().as_secs_f64(),
+        integrate_seconds,
+        variants,
         plans,
     })
 }
 
-/// Runs a sweep file and writes its run directory.
+/// Set by [`request_stop`]: the runner finishes the batch in flight, records it, and stops.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Asks a running sweep to stop after the batch in flight (what Ctrl-C does).
+pub fn request_stop() {
+    STOP.store(true, Ordering::SeqCst);
+}
+
+/// The row layout and Welch band frequencies of a file's variants.
+pub fn layout(file: &SweepFile) -> Result<(store::Layout, Vec<f64>)> {
+    let p = file.plan(0)?;
+    let freqs: Vec<f64> = match &p.spectral {
+        Some(s) => s
+            .options
+            .frequencies()
+            .into_iter()
+            .filter(|&f| f >= s.band.0 && f <= s.band.1)
+            .collect(),
+        None => vec![],
+    };
+    Ok((
+        store::Layout {
+            responses: p.responses.len(),
+            harmonic: p.harmonic.is_some(),
+            bins: p.histogram.map(|h| h.0).unwrap_or(0),
+            freqs: freqs.len(),
+        },
+        freqs,
+    ))
+}
+
+/// Runs a sweep file on the CPU engine of its precision and writes its run directory.
 pub fn run(file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
+    run_on(&CpuEngine::new(file.spec.integration.precision), file, opts)
+}
+
+/// Runs a sweep file on `engine`: batch by batch, each finished batch written atomically and
+/// recorded (so `--resume` continues after a kill and `--shard I/N` runs a share), then the run
+/// directory assembled from the batch files.
+pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
     let t0 = Instant::now();
-    let dir = out_dir(file, opts);
-    writer::prepare(&dir)?;
     let started = std::time::SystemTime::now();
-    let res = simulate(file, opts)?;
+    let dir = out_dir(file, opts);
+    let (layout, freqs) = layout(file)?;
+    let (shard, of) = opts.shard;
+    if of == 0 || shard >= of {
+        return Err(Error::Other(format!(
+            "--shard {shard}/{of}: need 0 <= I < N"
+        )));
+    }
+    let fresh = store::Progress {
+        spec_hash: writer::spec_hash(&file.source.text),
+        variants: file.len(),
+        batch_size: opts.batch_size.max(1),
+        shard: opts.shard,
+        layout,
+        engine: engine.name(),
+        finished: vec![],
+    };
+    let mut progress = match (opts.resume, store::read_progress(&dir)?) {
+        (true, Some(p)) => {
+            let same = p.spec_hash == fresh.spec_hash
+                && p.batch_size == fresh.batch_size
+                && p.shard == fresh.shard
+                && p.layout == fresh.layout;
+            if !same {
+                return Err(Error::Other(format!(
+                    "{}: cannot resume: it was started with another sweep file, batch size or shard (spec {} batch {} shard {}/{}, now spec {} batch {} shard {}/{})",
+                    dir.display(), p.spec_hash, p.batch_size, p.shard.0, p.shard.1,
+                    fresh.spec_hash, fresh.batch_size, fresh.shard.0, fresh.shard.1
+                )));
+            }
+            let mut p = p;
+            p.finished.retain(|&b| store::batch_path(&dir, b).exists());
+            p
+        }
+        (true, None) => {
+            if !opts.quiet {
+                eprintln!("{}: nothing to resume, starting afresh", dir.display());
+            }
+            writer::prepare(&dir)?;
+            fresh
+        }
+        (false, _) => {
+            writer::prepare(&dir)?;
+            fresh
+        }
+    };
+    store::write_progress(&dir, &progress)?;
+    let todo: Vec<usize> = progress
+        .my_batches()
+        .into_iter()
+        .filter(|b| !progress.finished.contains(b))
+        .collect();
+    let total_variants: usize = progress
+        .my_batches()
+        .iter()
+        .map(|&b| progress.range(b).len())
+        .sum();
+    let mut done_variants =
+        total_variants - todo.iter().map(|&b| progress.range(b).len()).sum::<usize>();
+    let mut bar = progress::Bar::new(&file.spec.name, total_variants, done_variants, opts.quiet);
+    let record: std::collections::HashSet<usize> =
+        file.spec.outputs.record.iter().copied().collect();
+    let mut roads = RoadCache::default();
+    let mut integrate_seconds = 0.0;
+    let mut steps_run: u64 = 0;
+    STOP.store(false, Ordering::SeqCst);
+    for b in todo {
+        if STOP.load(Ordering::SeqCst) {
+            bar.finish();
+            return Err(Error::Interrupted {
+                dir: dir.clone(),
+                done: progress.finished.len(),
+                total: progress.my_batches().len(),
+            });
+        }
+        let range = progress.range(b);
+        let t = Instant::now();
+        let metrics = run_batch(engine, file, range.clone(), &record, &mut roads)?;
+        integrate_seconds += t.elapsed().as_secs_f64();
+        for (k, v) in metrics.iter().enumerate() {
+            if let Some(h) = &v.history {
+                writer::write_history(&dir, range.start + k, h)?;
+            }
+        }
+        store::write_batch(&dir, b, &progress.layout, &metrics)?;
+        progress.finished.push(b);
+        store::write_progress(&dir, &progress)?;
+        let steps: u64 = metrics.iter().map(|v| v.steps).sum();
+        steps_run += steps;
+        done_variants += metrics.len();
+        bar.batch(
+            done_variants,
+            steps as f64 * file.spec.integration.dt,
+            steps_run,
+            integrate_seconds,
+        );
+    }
+    bar.finish();
+    if of > 1 {
+        writer::write_shard_manifest(&dir, file, &progress, started)?;
+        return Ok(RunSummary {
+            out_dir: dir,
+            variants: total_variants,
+            diverged: 0,
+            variant_steps: steps_run,
+            integrate_seconds,
+            total_seconds: t0.elapsed().as_secs_f64(),
+            validation: None,
+        });
+    }
+    assemble(
+        &dir,
+        file,
+        &progress,
+        &freqs,
+        integrate_seconds,
+        started,
+        t0,
+    )
+}
+
+/// Builds the run directory from the batch files of `progress` (every batch present).
+pub fn assemble(
+    dir: &Path,
+    file: &SweepFile,
+    progress: &store::Progress,
+    freqs: &[f64],
+    integrate_seconds: f64,
+    started: std::time::SystemTime,
+    t0: Instant,
+) -> Result<RunSummary> {
+    let mut variants = Vec::with_capacity(progress.variants);
+    for b in 0..progress.batches() {
+        variants.extend(store::read_batch(dir, b, &progress.layout, freqs)?);
+    }
+    let plans = plans(file)?;
+    let res = SweepResults {
+        responses: plans[0].responses.clone(),
+        histogram_edges: plans[0]
+            .histogram
+            .map(|(n, lo, hi)| crate::observe::Histogram::new(n, lo, hi).edges()),
+        engine: progress.engine.clone(),
+        integrate_seconds,
+        variants,
+        plans,
+    };
     let summary = RunSummary {
-        out_dir: dir.clone(),
+        out_dir: dir.to_path_buf(),
         variants: res.variants.len(),
         diverged: res
             .variants
@@ -190,15 +355,58 @@ pub fn run(file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
             .filter(|v| !v.diverged_at.is_nan())
             .count(),
         variant_steps: res.variants.iter().map(|v| v.steps).sum(),
-        integrate_seconds: res.integrate_seconds,
+        integrate_seconds,
         total_seconds: 0.0,
         validation: validation::against_analytic(&res.plans, &res, file.spec.outputs.compare_band),
     };
-    writer::write(&dir, file, &res, summary.validation.as_ref(), started, t0)?;
+    writer::write(dir, file, &res, summary.validation.as_ref(), started, t0)?;
     Ok(RunSummary {
         total_seconds: t0.elapsed().as_secs_f64(),
         ..summary
     })
+}
+
+/// Tabulated random roads, shared across variants and batches.
+#[derive(Default)]
+pub struct RoadCache {
+    roads: Vec<(
+        crate::excitation::RandomRoad,
+        f64,
+        u64,
+        std::sync::Arc<crate::excitation::SampledRoad>,
+    )>,
+}
+
+/// Integrates variants `range` of `file` and reduces them to their metrics.
+pub fn run_batch(
+    engine: &dyn Engine,
+    file: &SweepFile,
+    range: std::ops::Range<usize>,
+    record: &std::collections::HashSet<usize>,
+    roads: &mut RoadCache,
+) -> Result<Vec<VariantMetrics>> {
+    let mut plans: Vec<Plan> = range
+        .clone()
+        .into_par_iter()
+        .map(|i| file.plan(i))
+        .collect::<Result<_>>()?;
+    tabulate_roads(&mut plans, roads);
+    let responses = plans[0].responses.clone();
+    let band = plans[0]
+        .spectral
+        .as_ref()
+        .map(|s| s.band)
+        .unwrap_or((0.0, 0.0));
+    let jobs: Vec<Job> = plans
+        .iter()
+        .zip(range)
+        .map(|(p, i)| p.job(record.contains(&i)))
+        .collect::<Result<_>>()?;
+    Ok(engine
+        .run(&jobs)?
+        .into_par_iter()
+        .map(|r| VariantMetrics::from_result(r, &responses, band))
+        .collect())
 }
 
 /// Estimated peak memory (bytes) of running `plans` in batches of `batch`: the plans and

@@ -13,11 +13,59 @@ use std::time::{Instant, SystemTime};
 /// it finishes never leaves a directory that looks complete.
 pub fn prepare(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let m = dir.join("manifest.json");
-    if m.exists() {
-        std::fs::remove_file(&m).map_err(|e| Error::io(&m, e))?;
+    for name in ["manifest.json", "progress.json"] {
+        let m = dir.join(name);
+        if m.exists() {
+            std::fs::remove_file(&m).map_err(|e| Error::io(&m, e))?;
+        }
+    }
+    let b = dir.join("batches");
+    if b.exists() {
+        std::fs::remove_dir_all(&b).map_err(|e| Error::io(&b, e))?;
     }
     Ok(())
+}
+
+/// Writes the recorded time history of variant `i` as `history_<i>.csv`.
+pub fn write_history(dir: &Path, i: usize, h: &[crate::model::ResponseSample]) -> Result<()> {
+    let mut header = vec!["t".to_string(), "road_displacement".to_string()];
+    header.extend(
+        crate::model::Response::ALL
+            .iter()
+            .map(|r| r.name().to_string()),
+    );
+    let rows = h.iter().map(|s| {
+        let mut row = vec![s.t, s.road];
+        row.extend(s.values);
+        row
+    });
+    write_csv(&dir.join(format!("history_{i}.csv")), &header, rows)
+}
+
+/// The manifest of a finished shard: what `frfsweep merge` checks before joining shards.
+pub fn write_shard_manifest(
+    dir: &Path,
+    file: &SweepFile,
+    p: &super::store::Progress,
+    started: SystemTime,
+) -> Result<()> {
+    let m = json!({
+        "status": "shard-complete",
+        "name": file.spec.name,
+        "spec_file": file.source.name,
+        "spec_hash": p.spec_hash,
+        "spec_text": file.source.text,
+        "crate_version": env!("CARGO_PKG_VERSION"),
+        "engine": p.engine,
+        "shard": [p.shard.0, p.shard.1],
+        "batch_size": p.batch_size,
+        "variants": p.variants,
+        "batches": p.my_batches(),
+        "started": humantime::format_rfc3339_seconds(started).to_string(),
+        "ended": humantime::format_rfc3339_seconds(SystemTime::now()).to_string(),
+    });
+    let text = serde_json::to_string_pretty(&m).map_err(|e| Error::Other(e.to_string()))?;
+    write_string(&dir.join("manifest.json"), &text)
 }
 
 /// FNV-1a 64-bit hash (hex) of a text: identifies the spec a run came from.
@@ -247,21 +295,10 @@ pub fn write(
         write_csv(&dir.join("variants.csv"), &header, rows)?;
         files.push("variants.csv".into());
     }
-    for (i, v) in res.variants.iter().enumerate() {
-        if let Some(h) = &v.history {
-            let mut header = vec!["t".to_string(), "road_displacement".to_string()];
-            header.extend(
-                crate::model::Response::ALL
-                    .iter()
-                    .map(|r| r.name().to_string()),
-            );
-            let rows = h.iter().map(|s| {
-                let mut row = vec![s.t, s.road];
-                row.extend(s.values);
-                row
-            });
-            let name = format!("history_{i}.csv");
-            write_csv(&dir.join(&name), &header, rows)?;
+    // Histories are written as their batches finish; list those of this run.
+    for &i in &file.spec.outputs.record {
+        let name = format!("history_{i}.csv");
+        if i < n && dir.join(&name).exists() {
             files.push(name);
         }
     }
