@@ -145,13 +145,49 @@ pub fn write(
             },
         )?);
     }
+    // Chirp per level of one axis (the paper's method as a map): H1 gain over axis x frequency.
+    if !with_spectra.is_empty() && file.axes.len() == 1 && with_spectra.len() == res.variants.len()
+    {
+        let a = &file.axes[0];
+        let freqs = first_spectra(res, &with_spectra).freqs.clone();
+        let keep: Vec<usize> = (0..freqs.len()).filter(|&j| freqs[j] > 0.0).collect();
+        let sorted = a.values.windows(2).all(|w| w[1] > w[0]);
+        if sorted && a.values.len() > 1 {
+            for (k, r) in res.responses.iter().enumerate() {
+                let z: Vec<f64> = res
+                    .variants
+                    .iter()
+                    .flat_map(|v| {
+                        let s = v.spectra.as_ref().expect("all have spectra");
+                        keep.iter().map(move |&j| s.h1[k][j].norm())
+                    })
+                    .collect();
+                record(plot::heatmap(
+                    out(&format!("map_h1_gain_{}", r.name())),
+                    &HeatMap {
+                        title: format!("{name}: H1 gain of {} (chirp per level)", r.name()),
+                        x: keep.iter().map(|&j| freqs[j]).collect(),
+                        y: a.values.clone(),
+                        z,
+                        x_label: "Frequency [Hz]".into(),
+                        y_label: axis_label(&a.parameter),
+                        z_label: format!("Gain [{}]", r.frf_unit()),
+                        log_x: true,
+                        log_y: a.values.iter().all(|&v| v > 0.0)
+                            && a.values[a.values.len() - 1] / a.values[0] > 20.0,
+                        log_z: true,
+                    },
+                )?);
+            }
+        }
+    }
     // First-harmonic maps.
     let has_frf = res
         .variants
         .first()
         .map(|v| !v.frf.is_empty())
         .unwrap_or(false);
-    if has_frf && file.axes.len() == 2 {
+    if has_frf && file.axes.len() == 2 && file.is_grid() {
         let (ya, xa) = (&file.axes[0], &file.axes[1]);
         let log = |v: &[f64]| v.iter().all(|&x| x > 0.0) && v[v.len() - 1] / v[0] > 20.0;
         for (k, r) in res.responses.iter().enumerate() {
@@ -242,7 +278,7 @@ pub fn write(
     if let Some(edges) = &res.histogram_edges {
         let centres: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
         let w = edges[1] - edges[0];
-        let pick = if file.axes.len() == 2 {
+        let pick = if file.axes.len() == 2 && file.is_grid() {
             // one curve per value of the first axis (amplitude), at the last-axis value with
             // the widest spread of deflection
             let nx = file.axes[1].values.len();

@@ -1,5 +1,11 @@
-//! Sweep axes and the variant set: the cartesian product of the axes, indexed deterministically
-//! (the last axis varies fastest, as in a C-ordered array of shape `[n_0, n_1, …]`).
+//! Sweep axes and the variant set: the cartesian product of the grid axes (and of one joint
+//! set of sampled axes), indexed deterministically: the last dimension varies fastest, as in a
+//! C-ordered array of shape `[n_0, n_1, …]`.
+//!
+//! Grid axes (`range`, `log_range`, `values`) each own a dimension. Sampled axes (`samples`:
+//! random or Latin hypercube) are drawn **jointly**: they share one dimension of `count`
+//! samples, placed after the grid dimensions, so sample `j` sets every sampled parameter to its
+//! `j`-th value.
 
 use super::spec::AxisSpec;
 use super::Source;
@@ -11,13 +17,18 @@ use serde::Serialize;
 pub struct Axis {
     /// Dotted parameter it sets.
     pub parameter: String,
-    /// Its values.
+    /// Its values (for a sampled axis: one per sample).
     pub values: Vec<f64>,
+    /// The grid dimension it indexes.
+    pub dim: usize,
+    /// `"grid"`, `"random"` or `"latin-hypercube"`.
+    pub kind: String,
 }
 
 /// Resolves the `[[axis]]` entries, checking each.
 pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
     let mut out: Vec<Axis> = Vec::new();
+    let mut sampled: Vec<(usize, String, super::spec::SamplesSpec)> = Vec::new();
     for (i, a) in axes.iter().enumerate() {
         let field = |f: &str| format!("axis[{i}].{f}");
         if out.iter().any(|o| o.parameter == a.parameter) {
@@ -26,18 +37,28 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
                 format!("\"{}\" is swept twice", a.parameter),
             ));
         }
-        let given = [a.range.is_some(), a.log_range.is_some(), a.values.is_some()]
-            .iter()
-            .filter(|&&b| b)
-            .count();
+        let given = [
+            a.range.is_some(),
+            a.log_range.is_some(),
+            a.values.is_some(),
+            a.samples.is_some(),
+        ]
+        .iter()
+        .filter(|&&b| b)
+        .count();
         if given != 1 {
             return Err(src.invalid(
                 &field("parameter"),
                 format!(
-                    "axis \"{}\" needs exactly one of range, log_range, values (has {given})",
+                    "axis \"{}\" needs exactly one of range, log_range, values, samples (has {given})",
                     a.parameter
                 ),
             ));
+        }
+        if let Some(sm) = &a.samples {
+            check_samples(sm, &field("samples"), src)?;
+            sampled.push((i, a.parameter.clone(), *sm));
+            continue;
         }
         let values = if let Some(r) = &a.range {
             check_range(r, &field("range"), src, false)?;
@@ -67,12 +88,103 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
             }
             v
         };
+        let dim = out.len();
         out.push(Axis {
             parameter: a.parameter.clone(),
             values,
+            dim,
+            kind: "grid".into(),
         });
     }
+    if let Some(&(i0, _, first)) = sampled.first() {
+        for &(i, _, sm) in &sampled[1..] {
+            if sm.count != first.count || sm.seed != first.seed || sm.method != first.method {
+                return Err(src.invalid(
+                    &format!("axis[{i}].samples"),
+                    format!(
+                        "sampled axes are drawn jointly: count, seed and method must match axis[{i0}] (count {}, seed {}, {})",
+                        first.count, first.seed, first.method.name()
+                    ),
+                ));
+            }
+        }
+        let draws = draw(first.method, first.count, sampled.len(), first.seed);
+        let dim = out.len();
+        for (k, (_, parameter, sm)) in sampled.into_iter().enumerate() {
+            let values = draws
+                .iter()
+                .map(|u| {
+                    let u = u[k];
+                    if sm.log {
+                        (sm.from.ln() + u * (sm.to.ln() - sm.from.ln())).exp()
+                    } else {
+                        sm.from + u * (sm.to - sm.from)
+                    }
+                })
+                .collect();
+            out.push(Axis {
+                parameter,
+                values,
+                dim,
+                kind: sm.method.name().into(),
+            });
+        }
+    }
     Ok(out)
+}
+
+fn check_samples(sm: &super::spec::SamplesSpec, field: &str, src: &Source) -> Result<()> {
+    if sm.count == 0 {
+        return Err(src.invalid(&format!("{field}.count"), "is 0: no samples"));
+    }
+    if !sm.from.is_finite() || !sm.to.is_finite() || sm.to <= sm.from {
+        return Err(src.invalid(
+            field,
+            format!("needs finite from < to (got {} .. {})", sm.from, sm.to),
+        ));
+    }
+    if sm.log && sm.from <= 0.0 {
+        return Err(src.invalid(field, "log sampling needs positive ends"));
+    }
+    Ok(())
+}
+
+/// `count` points in the unit cube of `dims` dimensions: independent uniform draws, or a Latin
+/// hypercube (each dimension split in `count` equal strata, one point per stratum, strata
+/// permuted independently per dimension, jittered uniformly inside). ChaCha8 seeded by `seed`,
+/// so a seed gives the same set on every machine.
+pub fn draw(
+    method: super::spec::SampleMethod,
+    count: usize,
+    dims: usize,
+    seed: u64,
+) -> Vec<Vec<f64>> {
+    use rand_chacha::rand_core::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut unit = move || (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+    let mut pts = vec![vec![0.0; dims]; count];
+    match method {
+        super::spec::SampleMethod::Random => {
+            for p in pts.iter_mut() {
+                for x in p.iter_mut() {
+                    *x = unit();
+                }
+            }
+        }
+        super::spec::SampleMethod::LatinHypercube => {
+            for d in 0..dims {
+                let mut perm: Vec<usize> = (0..count).collect();
+                for i in (1..count).rev() {
+                    let j = ((unit() * (i + 1) as f64) as usize).min(i);
+                    perm.swap(i, j);
+                }
+                for (i, p) in pts.iter_mut().enumerate() {
+                    p[d] = (perm[i] as f64 + unit()) / count as f64;
+                }
+            }
+        }
+    }
+    pts
 }
 
 fn check_range(r: &super::spec::RangeSpec, field: &str, src: &Source, log: bool) -> Result<()> {
@@ -110,31 +222,41 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Shape of the variant grid.
+/// Shape of the variant grid: one size per dimension.
 pub fn shape(axes: &[Axis]) -> Vec<usize> {
-    axes.iter().map(|a| a.values.len()).collect()
+    let dims = axes.iter().map(|a| a.dim + 1).max().unwrap_or(0);
+    (0..dims)
+        .map(|d| {
+            axes.iter()
+                .find(|a| a.dim == d)
+                .map(|a| a.values.len())
+                .unwrap_or(1)
+        })
+        .collect()
 }
 
 /// Number of variants (1 with no axes).
 pub fn count(axes: &[Axis]) -> usize {
-    axes.iter().map(|a| a.values.len()).product()
+    shape(axes).iter().product()
 }
 
-/// Grid coordinates of variant `index` (last axis fastest).
+/// Grid coordinates (one per dimension) of variant `index` (last dimension fastest).
 pub fn coordinates(axes: &[Axis], mut index: usize) -> Vec<usize> {
-    let mut c = vec![0; axes.len()];
-    for (k, a) in axes.iter().enumerate().rev() {
-        c[k] = index % a.values.len();
-        index /= a.values.len();
+    let shape = shape(axes);
+    let mut c = vec![0; shape.len()];
+    for (k, &n) in shape.iter().enumerate().rev() {
+        c[k] = index % n;
+        index /= n;
     }
     c
 }
 
 /// Variant index of grid coordinates (inverse of [`coordinates`]).
 pub fn index_of(axes: &[Axis], coords: &[usize]) -> usize {
-    axes.iter()
+    shape(axes)
+        .iter()
         .zip(coords)
-        .fold(0, |acc, (a, &c)| acc * a.values.len() + c)
+        .fold(0, |acc, (&n, &c)| acc * n + c)
 }
 
 #[cfg(test)]
@@ -147,10 +269,14 @@ mod tests {
             Axis {
                 parameter: "a".into(),
                 values: vec![1.0, 2.0, 3.0],
+                dim: 0,
+                kind: "grid".into(),
             },
             Axis {
                 parameter: "b".into(),
                 values: vec![1.0, 2.0],
+                dim: 1,
+                kind: "grid".into(),
             },
         ];
         assert_eq!(count(&axes), 6);
@@ -159,6 +285,17 @@ mod tests {
         }
         assert_eq!(coordinates(&axes, 3), vec![1, 1]);
         let l = linspace(1f64.ln(), 100f64.ln(), 3);
+        let lhs = draw(super::super::spec::SampleMethod::LatinHypercube, 10, 2, 3);
+        for d in 0..2 {
+            // one point in each tenth of every dimension
+            let mut strata: Vec<usize> = lhs.iter().map(|p| (p[d] * 10.0) as usize).collect();
+            strata.sort();
+            assert_eq!(strata, (0..10).collect::<Vec<_>>());
+        }
+        assert_eq!(
+            lhs,
+            draw(super::super::spec::SampleMethod::LatinHypercube, 10, 2, 3)
+        );
         assert!((l[1].exp() - 10.0).abs() < 1e-12);
     }
 }

@@ -106,6 +106,11 @@ impl SweepFile {
         self.len() == 0
     }
 
+    /// True when every axis has its own dimension (no sampled axes): the results form a grid.
+    pub fn is_grid(&self) -> bool {
+        self.axes.iter().all(|a| a.kind == "grid")
+    }
+
     /// Grid shape (empty for a single variant).
     pub fn shape(&self) -> Vec<usize> {
         axis::shape(&self.axes)
@@ -113,11 +118,8 @@ impl SweepFile {
 
     /// Axis values of variant `index`.
     pub fn parameters(&self, index: usize) -> Vec<f64> {
-        axis::coordinates(&self.axes, index)
-            .iter()
-            .zip(&self.axes)
-            .map(|(&c, a)| a.values[c])
-            .collect()
+        let c = axis::coordinates(&self.axes, index);
+        self.axes.iter().map(|a| a.values[c[a.dim]]).collect()
     }
 
     fn check_axis_parameter(&self, i: usize, a: &Axis) -> Result<()> {

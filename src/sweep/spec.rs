@@ -458,6 +458,53 @@ pub struct AxisSpec {
     /// Explicit values.
     #[serde(default)]
     pub values: Option<Vec<f64>>,
+    /// Seeded random or Latin-hypercube samples (all sampled axes are drawn jointly).
+    #[serde(default)]
+    pub samples: Option<SamplesSpec>,
+}
+
+/// `samples = { method, count, seed, from, to, log }`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SamplesSpec {
+    /// `"latin-hypercube"` or `"random"`.
+    pub method: SampleMethod,
+    /// Number of samples.
+    pub count: usize,
+    /// Seed of the ChaCha8 generator, default 1.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Lower end.
+    pub from: f64,
+    /// Upper end.
+    pub to: f64,
+    /// Sample uniformly in log space, default false.
+    #[serde(default)]
+    pub log: bool,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+/// How samples are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SampleMethod {
+    /// Independent uniform draws.
+    Random,
+    /// Latin hypercube.
+    LatinHypercube,
+}
+
+impl SampleMethod {
+    /// Name as in the file.
+    pub fn name(self) -> &'static str {
+        match self {
+            SampleMethod::Random => "random",
+            SampleMethod::LatinHypercube => "latin-hypercube",
+        }
+    }
 }
 
 /// `{ from, to, steps }`.
