@@ -409,19 +409,29 @@ pub fn run_batch(
         .collect())
 }
 
-/// Estimated peak memory (bytes) of running `plans` in batches of `batch`: the plans and
-/// results of every variant (kept for the output arrays), plus the observers of one batch and
-/// the recorded histories.
+/// Estimated peak memory (bytes) of running `plans` in batches of `batch`. Integration holds
+/// one batch: its plans, jobs and observers (a Welch accumulator is a few segments per channel),
+/// plus recorded histories. Assembling the run directory holds every variant's row (the output
+/// arrays themselves, 8 bytes a value) and plan. Neither depends on the simulated duration.
 pub fn memory_estimate(file: &SweepFile, plans: &[Plan], batch: usize) -> usize {
-    let responses = plans[0].responses.len();
-    let per_result = std::mem::size_of::<VariantMetrics>() + responses * (16 + 3 * 8);
-    let per_plan = std::mem::size_of::<Plan>() + 512;
+    let (layout, _) = match layout(file) {
+        Ok(l) => l,
+        Err(_) => return 0,
+    };
+    let per_plan = std::mem::size_of::<Plan>() + 1024;
     let harmonic = plans[0].harmonic.map(|(_, k)| {
         let n = 2 * k + 1;
         (n * n + 10 * n) * 8
     });
-    let hist = plans[0].histogram.map(|(b, _, _)| b * 8).unwrap_or(0);
-    let per_observer = 1024 + harmonic.unwrap_or(0) + hist;
+    let welch = plans[0]
+        .spectral
+        .as_ref()
+        .map(|s| {
+            (layout.responses + 1) * (3 * s.options.nperseg + 4 * s.options.n_freqs()) * 8
+                + layout.responses * s.options.n_freqs() * 32
+        })
+        .unwrap_or(0);
+    let per_observer = 2048 + harmonic.unwrap_or(0) + layout.bins * 8 + welch;
     let recorded: usize = file
         .spec
         .outputs
@@ -433,5 +443,9 @@ pub fn memory_estimate(file: &SweepFile, plans: &[Plan], batch: usize) -> usize 
                 * std::mem::size_of::<crate::model::ResponseSample>()
         })
         .sum();
-    plans.len() * (per_result + per_plan + hist) + batch.min(plans.len()) * per_observer + recorded
+    let integrate =
+        batch.min(plans.len()) * (per_plan + per_observer + layout.width() * 8) + recorded;
+    let assemble =
+        plans.len() * (per_plan + layout.width() * 16 + std::mem::size_of::<VariantMetrics>());
+    integrate.max(assemble)
 }
