@@ -218,3 +218,30 @@ fn linear_sine_gain_equals_the_papers_eq_6_within_1e_4_at_10_frequencies() {
         );
     }
 }
+
+#[test]
+fn a_diverging_variant_is_flagged_with_its_time_and_the_others_carry_on() {
+    use frfsweep::engine::Engine;
+    let text = linear_sweep(
+        "kind = \"stepped-sine\"\namplitude = 0.01\nfrequency = 2.0\nsettle_time = 1.0\nmeasure_cycles = 4",
+        "",
+    );
+    let file = SweepFile::parse("div", &text).unwrap();
+    let good = file.plan(0).unwrap().job(false).unwrap();
+    // the same car with a time step past RK4's limit for the wheel-hop mode (the sweep-file
+    // check refuses it; built by hand here to exercise the engine's own guard)
+    let mut bad = good.clone();
+    bad.dt = 0.05;
+    bad.steps = 2000;
+    for engine in [
+        CpuEngine::new(Precision::F64),
+        CpuEngine::new(Precision::F32),
+    ] {
+        let out = engine.run(&[bad.clone(), good.clone()]).unwrap();
+        let t = out[0].outcome.diverged_at.expect("flagged");
+        assert!(t > 0.0 && t < 100.0, "diverged at {t} s");
+        assert!(out[0].outcome.steps < bad.steps);
+        assert_eq!(out[1].outcome.diverged_at, None);
+        assert_eq!(out[1].outcome.steps, good.steps);
+    }
+}

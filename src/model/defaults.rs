@@ -13,7 +13,9 @@
 //! | hysteresis | τ = 4 ms | valve and oil compliance lag |
 //! | friction | 40 N, smoothed over 5 mm/s | rod seal and strut bearing friction |
 //!
-//! Natural frequencies of the linearised default: body 1.24 Hz, wheel hop 12.0 Hz.
+//! Linearised about static equilibrium (`frfsweep analytic`: tangent spring rate 25.6 kN/m,
+//! damper slope 2800 N s/m at zero velocity, no friction or hysteresis): body mode |λ|/2π = 1.46 Hz
+//! with ζ = 0.44, wheel hop 11.3 Hz with ζ = 0.51.
 
 use super::damper::{signed_table, Damper, DamperCurve, Friction, Hysteresis};
 use super::quarter_car::{QuarterCar, STANDARD_GRAVITY};
