@@ -48,6 +48,9 @@ pub struct Validation {
     pub rows: Vec<ComparisonRow>,
 }
 
+/// Estimated gain, phase (rad) and coherence at one frequency.
+type Estimate = (f64, f64, f64);
+
 fn wrap(p: f64) -> f64 {
     let t = std::f64::consts::TAU;
     p - t * ((p + std::f64::consts::PI) / t).floor()
@@ -75,7 +78,8 @@ pub fn against_analytic(
         let Some(lin) = LinearQuarterCar::from_car(&p.car) else {
             continue;
         };
-        let mut points: Vec<(f64, Vec<(f64, f64, f64)>)> = Vec::new(); // f, per response (Ĥ, phase, coh)
+        // frequency, then per response (estimated gain, phase, coherence)
+        let mut points: Vec<(f64, Vec<Estimate>)> = Vec::new();
         if let Some(s) = &v.spectra {
             method = "Welch H1";
             for j in 0..s.freqs.len() {
@@ -129,7 +133,8 @@ pub fn against_analytic(
             for row in &rows {
                 let [g, h, ph, hph, coh] = row.values[j];
                 let e = (g / h - 1.0).abs();
-                if !(e <= a.worst_gain_error) {
+                // NaN counts as the worst error: a failed estimate must show.
+                if e.is_nan() || e > a.worst_gain_error {
                     a.worst_gain_error = e;
                     a.at_frequency = row.frequency;
                 }

@@ -151,7 +151,7 @@ impl SweepFile {
         }
         let mut t = self.table.clone();
         for (a, v) in self.axes.iter().zip(self.parameters(index)) {
-            set_dotted(&mut t, &a.parameter, v).map_err(|why| Error::Other(why))?;
+            set_dotted(&mut t, &a.parameter, v).map_err(Error::Other)?;
         }
         toml::Value::Table(t)
             .try_into::<SweepSpec>()
