@@ -55,6 +55,10 @@ pub enum Error {
         /// The system error.
         source: std::io::Error,
     },
+    /// The GPU engine: no adapter, a lost device, a failed map, a truncated dispatch, or a
+    /// feature the shader does not support (the message says which).
+    #[error("GPU: {0}")]
+    Gpu(String),
     /// Anything else with a message.
     #[error("{0}")]
     Other(String),

@@ -14,6 +14,7 @@ pub mod analytic;
 pub mod engine;
 pub mod error;
 pub mod excitation;
+pub mod gpu;
 pub mod model;
 pub mod observe;
 pub mod output;

@@ -4,7 +4,9 @@
 
 pub mod cpu;
 pub mod job;
+pub mod mirror_f32;
 pub mod rk4;
+pub mod select;
 
 pub use cpu::CpuEngine;
 

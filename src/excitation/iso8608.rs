@@ -123,6 +123,12 @@ impl RandomRoad {
         r
     }
 
+    /// The harmonics: amplitudes `A_i` (m), angular frequencies `ω_i` (rad/s) and phases
+    /// `φ_i` (rad) of `z = Σ A_i sin(ω_i t + φ_i)` (for engines that synthesise the road themselves).
+    pub fn components(&self) -> (&[f64], &[f64], &[f64]) {
+        (&self.amplitudes, &self.omegas, &self.phases)
+    }
+
     /// Variance of the displacement (m²): `Σ A_i² / 2`.
     pub fn variance(&self) -> f64 {
         self.amplitudes.iter().map(|a| 0.5 * a * a).sum()

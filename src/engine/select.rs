@@ -1,0 +1,144 @@
+//! Choosing the engine: `--engine auto|cpu|gpu`.
+//!
+//! - `cpu`: the CPU engine in the sweep's precision (f64; f32 is the shader's mirror).
+//! - `gpu`: the GPU engine; no usable adapter is an error.
+//! - `auto`: the GPU engine when a usable adapter exists, else the CPU engine; and if the GPU
+//!   fails on a batch (unsupported input, lost device, failed map), that batch and the rest run
+//!   on the CPU. Every choice comes with a one-line notice saying which engine and why.
+
+use super::cpu::CpuEngine;
+use super::job::{Job, Precision, VariantResult};
+use super::mirror_f32::MirrorF32Engine;
+use super::Engine;
+use crate::gpu::GpuEngine;
+use crate::Result;
+use std::sync::Mutex;
+
+/// The engine the user asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EngineChoice {
+    /// GPU when available, else CPU.
+    #[default]
+    Auto,
+    /// The CPU engine.
+    Cpu,
+    /// The GPU engine (an error without a usable adapter).
+    Gpu,
+}
+
+impl std::str::FromStr for EngineChoice {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "auto" => Ok(Self::Auto),
+            "cpu" => Ok(Self::Cpu),
+            "gpu" => Ok(Self::Gpu),
+            _ => Err(format!("unknown engine \"{s}\" (auto, cpu, gpu)")),
+        }
+    }
+}
+
+fn cpu(precision: Precision) -> Box<dyn Engine> {
+    match precision {
+        Precision::F64 => Box::new(CpuEngine::new(Precision::F64)),
+        Precision::F32 => Box::new(MirrorF32Engine::new()),
+    }
+}
+
+fn precision_note(precision: Precision) -> &'static str {
+    match precision {
+        Precision::F64 => "; the GPU integrates in f32 (the sweep's f64 applies on the CPU)",
+        Precision::F32 => "",
+    }
+}
+
+/// The engine for `choice` and the sweep's `precision`, and a one-line notice.
+pub fn select(choice: EngineChoice, precision: Precision) -> Result<(Box<dyn Engine>, String)> {
+    match choice {
+        EngineChoice::Cpu => {
+            let e = cpu(precision);
+            let n = format!("engine: {} (--engine cpu)", e.name());
+            Ok((e, n))
+        }
+        EngineChoice::Gpu => {
+            let g = GpuEngine::new()?;
+            let n = format!(
+                "engine: {} (--engine gpu){}",
+                g.name(),
+                precision_note(precision)
+            );
+            Ok((Box::new(g), n))
+        }
+        EngineChoice::Auto => match GpuEngine::new() {
+            Ok(g) => {
+                let n = format!(
+                    "engine: {} (--engine auto: a GPU adapter is available){}",
+                    g.name(),
+                    precision_note(precision)
+                );
+                Ok((Box::new(FallbackEngine::new(g, cpu(precision))), n))
+            }
+            Err(e) => {
+                let c = cpu(precision);
+                let n = format!("engine: {} (--engine auto: {e})", c.name());
+                Ok((c, n))
+            }
+        },
+    }
+}
+
+/// The GPU engine with a CPU engine behind it: the first GPU error moves that batch and every
+/// later one to the CPU, with a notice on stderr; [`Engine::name`] says which engines ran.
+pub struct FallbackEngine {
+    gpu: GpuEngine,
+    cpu: Box<dyn Engine>,
+    failed: Mutex<Option<String>>,
+}
+
+impl FallbackEngine {
+    /// `gpu` first, `cpu` after a GPU failure.
+    pub fn new(gpu: GpuEngine, cpu: Box<dyn Engine>) -> Self {
+        Self {
+            gpu,
+            cpu,
+            failed: Mutex::new(None),
+        }
+    }
+
+    /// Why the GPU was given up, if it was.
+    pub fn fallback_reason(&self) -> Option<String> {
+        self.failed.lock().ok().and_then(|g| g.clone())
+    }
+}
+
+impl Engine for FallbackEngine {
+    fn name(&self) -> String {
+        match self.fallback_reason() {
+            None => self.gpu.name(),
+            Some(why) => format!(
+                "{} (fell back from {}: {why})",
+                self.cpu.name(),
+                self.gpu.name()
+            ),
+        }
+    }
+
+    fn run(&self, jobs: &[Job]) -> Result<Vec<VariantResult>> {
+        if self.fallback_reason().is_none() {
+            match self.gpu.run(jobs) {
+                Ok(r) => return Ok(r),
+                Err(e) => {
+                    eprintln!(
+                        "engine: {} failed ({e}); this and later batches run on {}",
+                        self.gpu.name(),
+                        self.cpu.name()
+                    );
+                    if let Ok(mut g) = self.failed.lock() {
+                        *g = Some(e.to_string());
+                    }
+                }
+            }
+        }
+        self.cpu.run(jobs)
+    }
+}

@@ -1,0 +1,169 @@
+//! Shader sources, their validation with naga (no adapter needed), and the compute pipelines.
+
+use crate::{Error, Result};
+
+/// f32 elementary functions.
+pub const FMATH_WGSL: &str = include_str!("../../shaders/fmath.wgsl");
+/// Exact integer phase.
+pub const PHASE_WGSL: &str = include_str!("../../shaders/phase.wgsl");
+/// The quarter-car kernel.
+pub const KERNEL_WGSL: &str = include_str!("../../shaders/quarter_car.wgsl");
+/// The phase-probe test kernel.
+pub const PROBE_WGSL: &str = include_str!("../../shaders/phase_probe.wgsl");
+
+/// The line of the kernel the host rewrites with the batch's harmonic count.
+const HARMONICS_LINE: &str = "const HARMONICS: u32 = 5u;";
+
+/// The kernel's full source for a fit of `harmonics` harmonics (at least 1).
+pub fn kernel_source(harmonics: usize) -> String {
+    let k = harmonics.max(1);
+    let kernel = KERNEL_WGSL.replacen(HARMONICS_LINE, &format!("const HARMONICS: u32 = {k}u;"), 1);
+    format!("{FMATH_WGSL}\n{PHASE_WGSL}\n{kernel}")
+}
+
+/// The phase probe's full source.
+pub fn probe_source() -> String {
+    format!("{FMATH_WGSL}\n{PHASE_WGSL}\n{PROBE_WGSL}")
+}
+
+/// Parses and validates WGSL with naga, as wgpu will; errors carry naga's report.
+pub fn validate(name: &str, source: &str) -> Result<naga::Module> {
+    let module = naga::front::wgsl::parse_str(source)
+        .map_err(|e| Error::Gpu(format!("{name}: {}", e.emit_to_string(source))))?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .map_err(|e| Error::Gpu(format!("{name}: {}", e.emit_to_string(source))))?;
+    Ok(module)
+}
+
+/// The storage/uniform bindings of the kernel, in binding order: (binding, read-only storage?
+/// or uniform when `None`).
+const KERNEL_BINDINGS: [Option<bool>; 9] = [
+    None,
+    Some(true),
+    Some(true),
+    Some(true),
+    Some(true),
+    Some(false),
+    Some(false),
+    Some(false),
+    Some(false),
+];
+
+fn layout_entries(kinds: &[Option<bool>]) -> Vec<wgpu::BindGroupLayoutEntry> {
+    kinds
+        .iter()
+        .enumerate()
+        .map(|(i, k)| wgpu::BindGroupLayoutEntry {
+            binding: i as u32,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: match k {
+                    None => wgpu::BufferBindingType::Uniform,
+                    Some(ro) => wgpu::BufferBindingType::Storage { read_only: *ro },
+                },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        })
+        .collect()
+}
+
+/// A compute pipeline and its bind-group layout.
+#[derive(Debug)]
+pub struct Pipeline {
+    /// The pipeline.
+    pub pipeline: wgpu::ComputePipeline,
+    /// Layout of its one bind group.
+    pub layout: wgpu::BindGroupLayout,
+}
+
+fn build(
+    device: &wgpu::Device,
+    name: &str,
+    source: &str,
+    entry: &str,
+    kinds: &[Option<bool>],
+) -> Result<Pipeline> {
+    validate(name, source)?;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(name),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(name),
+        entries: &layout_entries(kinds),
+    });
+    let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(name),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(name),
+        layout: Some(&pl),
+        module: &module,
+        entry_point: Some(entry),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    Ok(Pipeline { pipeline, layout })
+}
+
+/// The quarter-car kernel for `harmonics` fitted harmonics.
+pub fn kernel(device: &wgpu::Device, harmonics: usize) -> Result<Pipeline> {
+    build(
+        device,
+        "quarter_car",
+        &kernel_source(harmonics),
+        "integrate",
+        &KERNEL_BINDINGS,
+    )
+}
+
+/// The phase probe.
+pub fn probe(device: &wgpu::Device) -> Result<Pipeline> {
+    build(
+        device,
+        "phase_probe",
+        &probe_source(),
+        "probe_phase",
+        &[None, Some(false)],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_shader_parses_and_validates_with_naga() {
+        for k in [1, 2, 5, 10] {
+            let m = validate("quarter_car", &kernel_source(k)).unwrap_or_else(|e| panic!("{e}"));
+            assert!(m.entry_points.iter().any(|e| e.name == "integrate"));
+            assert!(kernel_source(k).contains(&format!("const HARMONICS: u32 = {k}u;")));
+        }
+        let m = validate("phase_probe", &probe_source()).unwrap_or_else(|e| panic!("{e}"));
+        assert!(m.entry_points.iter().any(|e| e.name == "probe_phase"));
+        // the pieces on their own: the math and phase libraries are valid modules too
+        validate("fmath", FMATH_WGSL).unwrap_or_else(|e| panic!("{e}"));
+        validate("phase", PHASE_WGSL).unwrap_or_else(|e| panic!("{e}"));
+        // and a broken shader is reported, not accepted
+        let broken = kernel_source(5).replace("fn rk4(", "fn rk4 (y: Y,");
+        assert!(validate("broken", &broken).is_err());
+    }
+
+    #[test]
+    fn the_kernel_binds_the_buffers_the_device_check_counts() {
+        let storage = KERNEL_BINDINGS.iter().filter(|k| k.is_some()).count() as u32;
+        assert_eq!(storage, super::super::device::STORAGE_BUFFERS);
+        let src = kernel_source(5);
+        for i in 0..KERNEL_BINDINGS.len() {
+            assert!(src.contains(&format!("@binding({i})")), "binding {i}");
+        }
+    }
+}
