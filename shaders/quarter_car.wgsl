@@ -133,7 +133,7 @@ struct Segment {
     dd2: u32,
     dd1: u32,
     dd0: u32,
-    pad0: u32,
+    tau_end: f32,
     pad1: u32,
 }
 
@@ -364,9 +364,11 @@ fn road_at(j: u32) -> vec2<f32> {
             var w = 1.0;
             var dw = 0.0;
             if sg.taper > 0.0 {
+                // distance to the nearer end (s), each from its own end so that it stays exact
+                let to_end = f32(sg.j_end - j) * P.half_h + sg.tau_end;
                 let rising = tau < sg.taper;
-                if rising || tau > sg.duration - sg.taper {
-                    let edge = select(sg.duration - tau, tau, rising);
+                if rising || to_end < sg.taper {
+                    let edge = select(to_end, tau, rising);
                     let tc = sincos_turns(u32(max(edge, 0.0) * sg.taper_turns));
                     w = 0.5 * (1.0 - tc.y);
                     dw = select(-sg.taper_slope, sg.taper_slope, rising) * tc.x;

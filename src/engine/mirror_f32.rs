@@ -284,9 +284,10 @@ impl Kernel<'_> {
                 let tau = (j - sg.j_start) as f32 * self.p.half_h + sg.tau_start;
                 let (mut w, mut dw) = (1.0f32, 0.0f32);
                 if sg.taper > 0.0 {
+                    let to_end = (sg.j_end - j) as f32 * self.p.half_h + sg.tau_end;
                     let rising = tau < sg.taper;
-                    if rising || tau > sg.duration - sg.taper {
-                        let edge = if rising { tau } else { sg.duration - tau };
+                    if rising || to_end < sg.taper {
+                        let edge = if rising { tau } else { to_end };
                         let (ts, tc) = sincos_turns((edge.max(0.0) * sg.taper_turns) as u32);
                         w = 0.5 * (1.0 - tc);
                         dw = if rising {

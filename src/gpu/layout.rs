@@ -243,8 +243,8 @@ gpu_struct! {
         pub dd1: u32,
         /// Low word.
         pub dd0: u32,
-        /// Padding.
-        pub pad0: u32,
+        /// Time from half step `j_end` to the segment's end `t_1` (s).
+        pub tau_end: f32,
         /// Padding.
         pub pad1: u32,
     }

@@ -161,7 +161,8 @@ impl Packer {
         let rate = (s.end_frequency - s.start_frequency) / dur;
         let tau0 = half_step_time(j_start, dt) - s.start_time;
         let (ph, dd) = chirp_start(s.start_frequency, rate, tau0, 0.5 * dt, 0.0);
-        Some(self.push_segment(
+        let tau_end = (s.end_time - half_step_time(j_end, dt)) as f32;
+        let mut seg = self.push_segment(
             s.amplitude,
             s.start_frequency,
             rate,
@@ -171,7 +172,9 @@ impl Packer {
             (j_start as u32, j_end.min(u32::MAX as u64) as u32),
             ph.words(),
             dd,
-        ))
+        );
+        seg.tau_end = tau_end;
+        Some(seg)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -215,7 +218,7 @@ impl Packer {
             dd2,
             dd1,
             dd0,
-            pad0: 0,
+            tau_end: 0.0,
             pad1: 0,
         }
     }

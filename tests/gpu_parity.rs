@@ -1,0 +1,295 @@
+//! Parity of the GPU engine with the CPU f32 mirror (the same arithmetic) and the CPU f64
+//! reference: a bilinear stepped-sine map and chirps through the linear and the full nonlinear
+//! model.
+
+mod gpu_support;
+
+use frfsweep::engine::mirror_f32::MirrorF32Engine;
+use frfsweep::engine::CpuEngine;
+use frfsweep::model::Response;
+use frfsweep::run::{self, RunOptions, SweepResults};
+use frfsweep::sweep::SweepFile;
+use gpu_support::{median, rel};
+
+/// A small version of `sweeps/bench-bilinear-map.toml`: the same car, damper, time step and
+/// fixed 100,000 steps (12.5 s settle + 12.5 s fitted), `amps` amplitudes × `freqs` frequencies.
+fn bilinear_map(amps: usize, freqs: usize) -> String {
+    format!(
+        r#"name = "bilinear-map-small"
+
+[vehicle]
+sprung_mass = 300.0
+unsprung_mass = 40.0
+
+[spring]
+kind = "linear"
+rate = 25000.0
+
+[damper]
+kind = "bilinear"
+c_low = 2800.0
+c_high = 1440.0
+knee_velocity = 0.2
+
+[tire]
+stiffness = 200000.0
+damping = 0.0
+lift_off = true
+
+[excitation]
+kind = "stepped-sine"
+amplitude = 0.01
+frequency = 1.0
+settle_cycles = 0
+settle_time = 12.5
+measure_cycles = 0
+measure_time = 12.5
+harmonics = 5
+
+[integration]
+dt = 0.00025
+output_rate = 1000.0
+
+[[axis]]
+parameter = "excitation.amplitude"
+log_range = {{ from = 0.001, to = 0.05, steps = {amps} }}
+
+[[axis]]
+parameter = "excitation.frequency"
+log_range = {{ from = 0.5, to = 30.0, steps = {freqs} }}
+
+[outputs]
+responses = ["sprung_displacement", "unsprung_displacement", "sprung_acceleration",
+             "suspension_deflection", "tire_force"]
+"#
+    )
+}
+
+fn quiet() -> RunOptions {
+    RunOptions {
+        quiet: true,
+        ..Default::default()
+    }
+}
+
+/// Per reported response: relative differences of the first-harmonic gain.
+fn gain_diffs(a: &SweepResults, b: &SweepResults, cells: &[usize], r: usize) -> Vec<f64> {
+    cells
+        .iter()
+        .map(|&i| rel(a.variants[i].frf[r].norm(), b.variants[i].frf[r].norm()))
+        .collect()
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().cloned().fold(0.0, f64::max)
+}
+
+#[test]
+fn bilinear_map_agrees_with_the_mirror_and_the_f64_reference() {
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    let file = SweepFile::parse("bilinear-map-small", &bilinear_map(8, 24)).unwrap();
+    let g = run::simulate_on(gpu, &file, &quiet()).unwrap();
+    let m = run::simulate_on(&MirrorF32Engine, &file, &quiet()).unwrap();
+    let c = run::simulate_on(&CpuEngine::default(), &file, &quiet()).unwrap();
+    let n = g.variants.len();
+    assert_eq!(n, 8 * 24);
+    assert!(g.variants.iter().all(|v| v.steps == 100_000 && v.diverged_at.is_nan()));
+    // well-conditioned cells: no lift-off and no bump-stop contact in the f64 reference
+    let calm: Vec<usize> = (0..n)
+        .filter(|&i| c.variants[i].lift_off_fraction == 0.0 && c.variants[i].bump_stop_fraction == 0.0)
+        .collect();
+    let lifted: Vec<usize> = (0..n).filter(|i| !calm.contains(i)).collect();
+    assert!(calm.len() > n / 2 && !lifted.is_empty(), "{} calm of {n}", calm.len());
+    for (r, resp) in g.responses.iter().enumerate() {
+        let mut gm = gain_diffs(&g, &m, &calm, r);
+        let mut gc = gain_diffs(&g, &c, &calm, r);
+        let (gm_max, gc_max) = (max(&gm), max(&gc));
+        let (gm_med, gc_med) = (median(&mut gm), median(&mut gc));
+        eprintln!(
+            "{:>22}: calm cells {}: gpu/mirror median {gm_med:.2e} max {gm_max:.2e}; gpu/f64 median {gc_med:.2e} max {gc_max:.2e}",
+            resp.name(),
+            calm.len()
+        );
+        assert!(gm_max < 1e-5, "{}: gpu vs mirror {gm_max:e}", resp.name());
+        assert!(gc_max < 1e-4, "{}: gpu vs f64 {gc_max:e}", resp.name());
+    }
+    // Cells with lift-off: the contact switch amplifies a rounding difference of 1e-7 into
+    // percent near wheel hop, so they are compared as a population. The bound is the measured
+    // spread of the CPU f32 mirror against f64 on the same cells (f32 rounding alone) with a
+    // factor 2 of margin: the GPU must be no further from f64 than f32 arithmetic itself is.
+    for (r, resp) in g.responses.iter().enumerate() {
+        let mut gc = gain_diffs(&g, &c, &lifted, r);
+        let mut mc = gain_diffs(&m, &c, &lifted, r);
+        let within = |v: &[f64], tol: f64| v.iter().filter(|&&d| d < tol).count() as f64 / v.len() as f64;
+        let (g_share, m_share) = (within(&gc, 1e-3), within(&mc, 1e-3));
+        let (g_med, m_med) = (median(&mut gc), median(&mut mc));
+        eprintln!(
+            "{:>22}: lift-off cells {}: gpu/f64 median {g_med:.2e}, within 1e-3 {:.0}%; mirror/f64 median {m_med:.2e}, within 1e-3 {:.0}%",
+            resp.name(),
+            lifted.len(),
+            100.0 * g_share,
+            100.0 * m_share
+        );
+        assert!(g_med <= 2.0 * m_med.max(1e-6), "{}: median {g_med:e} vs mirror {m_med:e}", resp.name());
+        assert!(g_share >= m_share - 0.1, "{}: share {g_share} vs mirror {m_share}", resp.name());
+    }
+    // every output array: median relative difference GPU vs f64 at most 1e-4
+    let arrays: Vec<(&str, Box<dyn Fn(&SweepResults, usize, usize) -> f64>)> = vec![
+        ("gain", Box::new(|s, i, r| s.variants[i].frf[r].norm())),
+        ("phase", Box::new(|s, i, r| s.variants[i].frf[r].arg().abs() + 1.0)),
+        ("peak", Box::new(|s, i, r| s.variants[i].peak[r])),
+        ("rms", Box::new(|s, i, r| s.variants[i].rms[r])),
+    ];
+    for (name, get) in &arrays {
+        for (r, resp) in g.responses.iter().enumerate() {
+            let mut d: Vec<f64> = (0..n).map(|i| rel(get(&g, i, r), get(&c, i, r))).collect();
+            let med = median(&mut d);
+            assert!(med <= 1e-4, "{name} of {}: median {med:e}", resp.name());
+        }
+    }
+    // THD: in the linear cells the reference is ~1e-10 and f32 rounding leaves a floor of ~1e-6
+    // of the fundamental, so the difference is taken relative to max(THD, 1 %).
+    for (r, resp) in g.responses.iter().enumerate() {
+        let mut d: Vec<f64> = (0..n)
+            .map(|i| {
+                let (a, b) = (g.variants[i].thd[r], c.variants[i].thd[r]);
+                (a - b).abs() / b.max(1e-2)
+            })
+            .collect();
+        let med = median(&mut d);
+        assert!(med <= 1e-4, "thd of {}: median {med:e}", resp.name());
+    }
+    let mut lf: Vec<f64> = (0..n)
+        .map(|i| (g.variants[i].lift_off_fraction - c.variants[i].lift_off_fraction).abs())
+        .collect();
+    assert!(median(&mut lf) <= 1e-4);
+    assert_eq!(g.responses[0], Response::SprungDisplacement);
+}
+
+/// A chirp sweep file: `model` is the vehicle part, 30 s of 0.5 → 20 Hz at 5 mm, recorded.
+fn chirp_file(model: &str) -> String {
+    format!(
+        r#"name = "chirp-parity"
+{model}
+
+[excitation]
+kind = "chirp"
+amplitude = 0.005
+start_frequency = 0.5
+end_frequency = 20.0
+duration = 30.0
+taper = 1.0
+
+[integration]
+dt = 0.00025
+output_rate = 1000.0
+
+[[axis]]
+parameter = "excitation.amplitude"
+values = [0.002, 0.005, 0.02]
+
+[outputs]
+responses = ["sprung_displacement", "unsprung_displacement", "sprung_acceleration",
+             "suspension_deflection", "tire_force", "total_tire_force", "damper_force"]
+record = [0, 1, 2]
+histogram = {{ bins = 40, min = -0.1, max = 0.1 }}
+"#
+    )
+}
+
+const LINEAR: &str = r#"
+[vehicle]
+sprung_mass = 300.0
+unsprung_mass = 40.0
+
+[spring]
+kind = "linear"
+rate = 25000.0
+
+[damper]
+kind = "linear"
+coefficient = 1500.0
+
+[tire]
+stiffness = 200000.0
+damping = 0.0
+lift_off = false
+"#;
+
+/// The default sweep's vehicle: table spring with every stop, asymmetric table damper with
+/// hysteresis and friction, tire damping and lift-off.
+fn default_vehicle() -> String {
+    let d = frfsweep::sweep::DEFAULT_SWEEP;
+    let a = d.find("[vehicle]").unwrap();
+    let b = d.find("[excitation]").unwrap();
+    d[a..b].to_string()
+}
+
+/// Largest difference of a recorded channel between two runs, relative to its peak.
+fn history_diff(a: &SweepResults, b: &SweepResults, v: usize, ch: usize) -> f64 {
+    let (ha, hb) = (
+        a.variants[v].history.as_ref().unwrap(),
+        b.variants[v].history.as_ref().unwrap(),
+    );
+    assert_eq!(ha.len(), hb.len());
+    let peak = hb.iter().map(|s| s.values[ch].abs()).fold(0.0, f64::max);
+    ha.iter()
+        .zip(hb)
+        .map(|(x, y)| {
+            assert_eq!(x.t, y.t);
+            (x.values[ch] - y.values[ch]).abs() / peak
+        })
+        .fold(0.0, f64::max)
+}
+
+fn chirp_parity(model: &str, hist_tol: f64, stat_tol: f64) {
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    let file = SweepFile::parse("chirp", &chirp_file(model)).unwrap();
+    let g = run::simulate_on(gpu, &file, &quiet()).unwrap();
+    let m = run::simulate_on(&MirrorF32Engine, &file, &quiet()).unwrap();
+    let c = run::simulate_on(&CpuEngine::default(), &file, &quiet()).unwrap();
+    for v in 0..3 {
+        let h = g.variants[v].history.as_ref().unwrap();
+        assert_eq!(h.len(), 30_001);
+        // road: the exact phase gives the f64 road to f32 precision over the whole run
+        let hc = c.variants[v].history.as_ref().unwrap();
+        let amp = [0.002, 0.005, 0.02][v];
+        let road = h.iter().zip(hc).map(|(a, b)| (a.road - b.road).abs()).fold(0.0, f64::max);
+        assert!(road < 2e-6 * amp, "road differs by {road:e} m");
+        for ch in 0..8 {
+            let dm = history_diff(&g, &m, v, ch);
+            let dc = history_diff(&g, &c, v, ch);
+            eprintln!("variant {v} {:>22}: history gpu/mirror {dm:.2e}, gpu/f64 {dc:.2e} (of peak)", Response::ALL[ch].name());
+            assert!(dm < hist_tol, "variant {v} channel {ch}: gpu vs mirror {dm:e}");
+            assert!(dc < 10.0 * hist_tol, "variant {v} channel {ch}: gpu vs f64 {dc:e}");
+        }
+        for r in 0..g.responses.len() {
+            let (a, b) = (&g.variants[v], &c.variants[v]);
+            assert!(rel(a.rms[r], b.rms[r]) < stat_tol, "rms {r}: {} vs {}", a.rms[r], b.rms[r]);
+            assert!(rel(a.peak[r], b.peak[r]) < stat_tol, "peak {r}: {} vs {}", a.peak[r], b.peak[r]);
+        }
+        let (hg, hc) = (g.variants[v].histogram.as_ref().unwrap(), c.variants[v].histogram.as_ref().unwrap());
+        let moved: u64 = hg.iter().zip(hc).map(|(a, b)| a.abs_diff(*b)).sum();
+        assert!(moved <= 4, "histogram counts moved by {moved}");
+        assert_eq!(hg.iter().sum::<u64>(), hc.iter().sum::<u64>());
+    }
+}
+
+#[test]
+fn linear_chirp_histories_agree_between_engines() {
+    // a linear, well-damped system: measured at most 5e-7 (mirror) and 2e-6 (f64) of the peak;
+    // the bounds are 20x and 50x that
+    chirp_parity(LINEAR, 1e-5, 1e-5);
+}
+
+#[test]
+fn nonlinear_chirp_histories_agree_between_engines() {
+    // table spring and damper, hysteresis, friction, stops and lift-off at 2 cm: measured at most
+    // 1.1e-6 (mirror) and 4.4e-6 (f64) of the peak; contact switching can amplify rounding, so
+    // the bounds are 2x the linear ones
+    chirp_parity(&default_vehicle(), 2e-5, 2e-5);
+}
