@@ -95,13 +95,22 @@ fn bilinear_map_agrees_with_the_mirror_and_the_f64_reference() {
     let c = run::simulate_on(&CpuEngine::default(), &file, &quiet()).unwrap();
     let n = g.variants.len();
     assert_eq!(n, 8 * 24);
-    assert!(g.variants.iter().all(|v| v.steps == 100_000 && v.diverged_at.is_nan()));
+    assert!(g
+        .variants
+        .iter()
+        .all(|v| v.steps == 100_000 && v.diverged_at.is_nan()));
     // well-conditioned cells: no lift-off and no bump-stop contact in the f64 reference
     let calm: Vec<usize> = (0..n)
-        .filter(|&i| c.variants[i].lift_off_fraction == 0.0 && c.variants[i].bump_stop_fraction == 0.0)
+        .filter(|&i| {
+            c.variants[i].lift_off_fraction == 0.0 && c.variants[i].bump_stop_fraction == 0.0
+        })
         .collect();
     let lifted: Vec<usize> = (0..n).filter(|i| !calm.contains(i)).collect();
-    assert!(calm.len() > n / 2 && !lifted.is_empty(), "{} calm of {n}", calm.len());
+    assert!(
+        calm.len() > n / 2 && !lifted.is_empty(),
+        "{} calm of {n}",
+        calm.len()
+    );
     for (r, resp) in g.responses.iter().enumerate() {
         let mut gm = gain_diffs(&g, &m, &calm, r);
         let mut gc = gain_diffs(&g, &c, &calm, r);
@@ -122,7 +131,8 @@ fn bilinear_map_agrees_with_the_mirror_and_the_f64_reference() {
     for (r, resp) in g.responses.iter().enumerate() {
         let mut gc = gain_diffs(&g, &c, &lifted, r);
         let mut mc = gain_diffs(&m, &c, &lifted, r);
-        let within = |v: &[f64], tol: f64| v.iter().filter(|&&d| d < tol).count() as f64 / v.len() as f64;
+        let within =
+            |v: &[f64], tol: f64| v.iter().filter(|&&d| d < tol).count() as f64 / v.len() as f64;
         let (g_share, m_share) = (within(&gc, 1e-3), within(&mc, 1e-3));
         let (g_med, m_med) = (median(&mut gc), median(&mut mc));
         eprintln!(
@@ -132,13 +142,24 @@ fn bilinear_map_agrees_with_the_mirror_and_the_f64_reference() {
             100.0 * g_share,
             100.0 * m_share
         );
-        assert!(g_med <= 2.0 * m_med.max(1e-6), "{}: median {g_med:e} vs mirror {m_med:e}", resp.name());
-        assert!(g_share >= m_share - 0.1, "{}: share {g_share} vs mirror {m_share}", resp.name());
+        assert!(
+            g_med <= 2.0 * m_med.max(1e-6),
+            "{}: median {g_med:e} vs mirror {m_med:e}",
+            resp.name()
+        );
+        assert!(
+            g_share >= m_share - 0.1,
+            "{}: share {g_share} vs mirror {m_share}",
+            resp.name()
+        );
     }
     // every output array: median relative difference GPU vs f64 at most 1e-4
     let arrays: Vec<(&str, Box<dyn Fn(&SweepResults, usize, usize) -> f64>)> = vec![
         ("gain", Box::new(|s, i, r| s.variants[i].frf[r].norm())),
-        ("phase", Box::new(|s, i, r| s.variants[i].frf[r].arg().abs() + 1.0)),
+        (
+            "phase",
+            Box::new(|s, i, r| s.variants[i].frf[r].arg().abs() + 1.0),
+        ),
         ("peak", Box::new(|s, i, r| s.variants[i].peak[r])),
         ("rms", Box::new(|s, i, r| s.variants[i].rms[r])),
     ];
@@ -258,21 +279,47 @@ fn chirp_parity(model: &str, hist_tol: f64, stat_tol: f64) {
         // road: the exact phase gives the f64 road to f32 precision over the whole run
         let hc = c.variants[v].history.as_ref().unwrap();
         let amp = [0.002, 0.005, 0.02][v];
-        let road = h.iter().zip(hc).map(|(a, b)| (a.road - b.road).abs()).fold(0.0, f64::max);
+        let road = h
+            .iter()
+            .zip(hc)
+            .map(|(a, b)| (a.road - b.road).abs())
+            .fold(0.0, f64::max);
         assert!(road < 2e-6 * amp, "road differs by {road:e} m");
         for ch in 0..8 {
             let dm = history_diff(&g, &m, v, ch);
             let dc = history_diff(&g, &c, v, ch);
-            eprintln!("variant {v} {:>22}: history gpu/mirror {dm:.2e}, gpu/f64 {dc:.2e} (of peak)", Response::ALL[ch].name());
-            assert!(dm < hist_tol, "variant {v} channel {ch}: gpu vs mirror {dm:e}");
-            assert!(dc < 10.0 * hist_tol, "variant {v} channel {ch}: gpu vs f64 {dc:e}");
+            eprintln!(
+                "variant {v} {:>22}: history gpu/mirror {dm:.2e}, gpu/f64 {dc:.2e} (of peak)",
+                Response::ALL[ch].name()
+            );
+            assert!(
+                dm < hist_tol,
+                "variant {v} channel {ch}: gpu vs mirror {dm:e}"
+            );
+            assert!(
+                dc < 10.0 * hist_tol,
+                "variant {v} channel {ch}: gpu vs f64 {dc:e}"
+            );
         }
         for r in 0..g.responses.len() {
             let (a, b) = (&g.variants[v], &c.variants[v]);
-            assert!(rel(a.rms[r], b.rms[r]) < stat_tol, "rms {r}: {} vs {}", a.rms[r], b.rms[r]);
-            assert!(rel(a.peak[r], b.peak[r]) < stat_tol, "peak {r}: {} vs {}", a.peak[r], b.peak[r]);
+            assert!(
+                rel(a.rms[r], b.rms[r]) < stat_tol,
+                "rms {r}: {} vs {}",
+                a.rms[r],
+                b.rms[r]
+            );
+            assert!(
+                rel(a.peak[r], b.peak[r]) < stat_tol,
+                "peak {r}: {} vs {}",
+                a.peak[r],
+                b.peak[r]
+            );
         }
-        let (hg, hc) = (g.variants[v].histogram.as_ref().unwrap(), c.variants[v].histogram.as_ref().unwrap());
+        let (hg, hc) = (
+            g.variants[v].histogram.as_ref().unwrap(),
+            c.variants[v].histogram.as_ref().unwrap(),
+        );
         let moved: u64 = hg.iter().zip(hc).map(|(a, b)| a.abs_diff(*b)).sum();
         assert!(moved <= 4, "histogram counts moved by {moved}");
         assert_eq!(hg.iter().sum::<u64>(), hc.iter().sum::<u64>());

@@ -19,11 +19,15 @@ fn a_600_s_chirp_keeps_its_phase_within_1e_5_rad_on_the_gpu() {
     let chirps: Vec<(f64, f64)> = (0..64)
         .map(|i| {
             let f0 = 35.0 * i as f64 / 63.0;
-            let rate = (0.02 + 0.28 * ((i * 37) % 64) as f64 / 63.0) * if i % 3 == 0 { -1.0 } else { 1.0 };
+            let rate =
+                (0.02 + 0.28 * ((i * 37) % 64) as f64 / 63.0) * if i % 3 == 0 { -1.0 } else { 1.0 };
             (f0, rate)
         })
         .collect();
-    let starts: Vec<_> = chirps.iter().map(|&(f0, r)| chirp_start(f0, r, 0.0, h, 0.0)).collect();
+    let starts: Vec<_> = chirps
+        .iter()
+        .map(|&(f0, r)| chirp_start(f0, r, 0.0, h, 0.0))
+        .collect();
     // 20,000 half steps per dispatch (below llvmpipe's 65,535 loop iterations), 240 dispatches
     let per = 20_000u32;
     let dispatches = 240u32;
@@ -46,7 +50,9 @@ fn a_600_s_chirp_keeps_its_phase_within_1e_5_rad_on_the_gpu() {
     }
     let tau_end = dispatches as f64 * per as f64 * h;
     assert!((tau_end - 600.0).abs() < 1e-9);
-    eprintln!("600 s chirps: worst phase error {worst:.2e} rad, worst sin/cos error {worst_sc:.2e}");
+    eprintln!(
+        "600 s chirps: worst phase error {worst:.2e} rad, worst sin/cos error {worst_sc:.2e}"
+    );
     assert!(worst < 1e-5, "phase error {worst:e} rad");
     assert!(worst_sc < 1e-6, "sin/cos error {worst_sc:e}");
     // and the naive f32 phase 2π (f0 t + r t²/2) of an f32 t is far off: the test can fail
@@ -58,5 +64,8 @@ fn a_600_s_chirp_keeps_its_phase_within_1e_5_rad_on_the_gpu() {
             wrap(naive as f64 - TAU * (f0 * 600.0 + 0.5 * r * 360_000.0)).abs()
         })
         .fold(0.0, f64::max);
-    assert!(naive_worst > 1e-2, "naive f32 phase error only {naive_worst:e}");
+    assert!(
+        naive_worst > 1e-2,
+        "naive f32 phase error only {naive_worst:e}"
+    );
 }

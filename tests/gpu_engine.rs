@@ -1,0 +1,311 @@
+//! The GPU engine's mechanics: batch splitting and 2-D dispatch, truncated dispatches, divergence,
+//! every model option and excitation against the CPU mirror, unsupported input, engine selection.
+
+mod gpu_support;
+
+use frfsweep::engine::mirror_f32::MirrorF32Engine;
+use frfsweep::engine::select::{select, EngineChoice, FallbackEngine};
+use frfsweep::engine::{CpuEngine, Engine, Job, Precision, VariantResult};
+use frfsweep::gpu::{list_adapters, GpuEngine, GpuOptions};
+use frfsweep::model::Response;
+use frfsweep::run;
+use frfsweep::sweep::SweepFile;
+use gpu_support::rel;
+
+/// Jobs of a sweep file (`record` marks recorded variants).
+fn jobs(text: &str, record: &[usize]) -> Vec<Job> {
+    let f = SweepFile::parse("test", text).unwrap();
+    run::plans(&f)
+        .unwrap()
+        .iter()
+        .enumerate()
+        .map(|(i, p)| p.job(record.contains(&i)).unwrap())
+        .collect()
+}
+
+/// The default sweep, `amps × freqs`, settling 2 s and fitting 2 s.
+fn default_small(amps: usize, freqs: usize) -> String {
+    frfsweep::sweep::DEFAULT_SWEEP
+        .replace("steps = 6 }", &format!("steps = {amps} }}"))
+        .replace("steps = 40 }", &format!("steps = {freqs} }}"))
+        .replace("settle_cycles = 20", "settle_cycles = 2")
+        .replace("settle_time = 8.0", "settle_time = 2.0")
+        .replace("measure_cycles = 10", "measure_cycles = 2")
+        .replace("from = 0.5, to = 25.0", "from = 2.0, to = 25.0")
+}
+
+fn same(a: &[VariantResult], b: &[VariantResult]) {
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert_eq!(x.outcome, y.outcome);
+        let (hx, hy) = (
+            x.observers.harmonic.as_ref().unwrap(),
+            y.observers.harmonic.as_ref().unwrap(),
+        );
+        assert_eq!(hx.proj, hy.proj);
+        assert_eq!(hx.gram, hy.gram);
+        assert_eq!(x.observers.stats.channels, y.observers.stats.channels);
+        assert_eq!(x.observers.histogram, y.observers.histogram);
+    }
+}
+
+#[test]
+fn split_batches_and_2d_dispatch_give_the_same_results() {
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    let js = jobs(&default_small(10, 20), &[]);
+    let whole = gpu.run(&js).unwrap();
+    // storage bindings of 16 KiB: about 33 variants per sub-batch
+    let small = GpuEngine::with_options(GpuOptions {
+        max_binding_bytes: Some(16 << 10),
+        ..Default::default()
+    })
+    .unwrap();
+    let batch = frfsweep::gpu::pack::Batch::new(&js).unwrap();
+    let plan = small.plan(&batch).unwrap();
+    assert!(plan.variants_per_batch < js.len() / 4, "{plan:?}");
+    same(&whole, &small.run(&js).unwrap());
+    // 2 workgroups per dimension: 200 variants are 4 workgroups, dispatched as 2 × 2
+    let two = GpuEngine::with_options(GpuOptions {
+        max_workgroups_per_dimension: Some(2),
+        ..Default::default()
+    })
+    .unwrap();
+    let plan = two.plan(&batch).unwrap();
+    assert_eq!(plan.max_groups, 2);
+    assert_eq!(plan.variants_per_batch, 64 * 2 * 2);
+    assert_eq!(js.len(), 200);
+    same(&whole, &two.run(&js).unwrap());
+    // and the device limits are read, not assumed
+    assert!(gpu.limits().max_compute_workgroups_per_dimension >= 65_535);
+}
+
+#[test]
+fn a_dispatch_cut_short_by_the_driver_is_an_error_not_a_result() {
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    if !gpu_support::is_llvmpipe(gpu) {
+        eprintln!(
+            "SKIP: only llvmpipe stops long shader loops (adapter {})",
+            gpu.adapter().name
+        );
+        return;
+    }
+    let js = jobs(&default_small(1, 2), &[]);
+    // 70,000 steps in one dispatch: beyond llvmpipe's 65,535 loop iterations per invocation
+    let long = GpuEngine::with_options(GpuOptions {
+        steps_per_dispatch: Some(70_000),
+        ..Default::default()
+    })
+    .unwrap();
+    let err = long.run(&js).unwrap_err().to_string();
+    assert!(err.contains("stopped the shader early"), "{err}");
+    // the schedule's own chunks stay below the limit
+    assert!(gpu.run(&js).is_ok());
+}
+
+#[test]
+fn divergence_stops_at_the_same_step_as_the_mirror() {
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    // dt = 50 ms: |λ| dt = 3.5 for the 200 kN/m tire on 40 kg, beyond RK4's 2.8: blows up
+    let mut js = jobs(&default_small(2, 2), &[0]);
+    for j in &mut js {
+        j.dt = 0.05;
+        j.steps = 2000;
+        j.decimation = 1;
+        j.measure_start = 0.0;
+    }
+    let g = gpu.run(&js).unwrap();
+    let m = MirrorF32Engine.run(&js).unwrap();
+    let c = CpuEngine::new(Precision::F64).run(&js).unwrap();
+    for i in 0..js.len() {
+        let t = g[i].outcome.diverged_at.expect("diverges");
+        assert_eq!(g[i].outcome, m[i].outcome);
+        assert!(g[i].outcome.steps < 2000);
+        assert!((t - c[i].outcome.diverged_at.unwrap()).abs() <= 0.1, "{t}");
+    }
+    let h = g[0].observers.recorder.as_ref().unwrap();
+    assert_eq!(h.samples.len() as u64, g[0].outcome.steps); // sample at 0, none at the last step
+}
+
+/// GPU against the mirror (and loosely f64) on stats and gains of every variant.
+fn against_mirror(text: &str, tol_mirror: f64, tol_f64: f64) {
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    let js = jobs(text, &[0]);
+    let g = gpu.run(&js).unwrap();
+    let m = MirrorF32Engine.run(&js).unwrap();
+    let c = CpuEngine::new(Precision::F64).run(&js).unwrap();
+    for i in 0..js.len() {
+        assert_eq!(g[i].outcome, m[i].outcome);
+        assert!(g[i].outcome.diverged_at.is_none());
+        for r in [
+            Response::SprungAcceleration,
+            Response::SuspensionDeflection,
+            Response::DamperForce,
+        ] {
+            let (a, b, d) = (
+                g[i].observers.stats.rms(r),
+                m[i].observers.stats.rms(r),
+                c[i].observers.stats.rms(r),
+            );
+            assert!(
+                rel(a, b) < tol_mirror,
+                "variant {i} {r:?}: rms {a} vs mirror {b}"
+            );
+            assert!(rel(a, d) < tol_f64, "variant {i} {r:?}: rms {a} vs f64 {d}");
+        }
+        assert_eq!(g[i].observers.stats.count, c[i].observers.stats.count);
+    }
+    let (hg, hc) = (
+        &g[0].observers.recorder.as_ref().unwrap().samples,
+        &c[0].observers.recorder.as_ref().unwrap().samples,
+    );
+    assert_eq!(hg.len(), hc.len());
+    assert!(hg.iter().zip(hc).all(|(a, b)| a.t == b.t));
+}
+
+#[test]
+fn iso8608_road_as_a_sum_of_harmonics() {
+    let text = frfsweep::sweep::DEFAULT_SWEEP
+        .replace(
+            r#"kind = "stepped-sine"          # one sine per variant: settle, then fit the harmonics"#,
+            "kind = \"iso8608\"\nclass = \"C\"\nspeed = 20.0\nduration = 4.0\nroad_harmonics = 60\nmeasure_start = 1.0",
+        )
+        .replace("amplitude = 0.01               # m (swept below)\n", "")
+        .replace("frequency = 1.0                # Hz (swept below)\n", "")
+        .replace("settle_cycles = 20             # periods before measuring ...\n", "")
+        .replace("settle_time = 8.0              # s ... and at least this long (the body mode's transient decays)\n", "")
+        .replace("measure_cycles = 10            # periods fitted\n", "")
+        .replace("harmonics = 5                  # harmonics fitted (THD uses 2..5)\n", "");
+    let a = text.find("[[axis]]").unwrap();
+    let b = text.find("[outputs]").unwrap();
+    let text = format!(
+        "{}[[axis]]\nparameter = \"excitation.seed\"\nvalues = [1, 2, 3]\n\n{}",
+        &text[..a],
+        &text[b..]
+    );
+    against_mirror(&text, 1e-5, 1e-3);
+}
+
+#[test]
+fn adjustable_damper_with_control_and_a_tapered_composite_chirp() {
+    let text = r#"name = "adjustable"
+[vehicle]
+sprung_mass = 300.0
+unsprung_mass = 40.0
+[spring]
+kind = "linear"
+rate = 25000.0
+rebound_stop = { compression = -0.02, stiffness = 50000.0 }
+[damper]
+kind = "adjustable"
+soft = { compression = { velocity = [0.1, 1.0], force = [150.0, 900.0] }, rebound = { velocity = [0.1, 1.0], force = [200.0, 1200.0] } }
+firm = { compression = { velocity = [0.1, 1.0], force = [400.0, 2000.0] }, rebound = { velocity = [0.1, 1.0], force = [500.0, 2600.0] } }
+control = { initial = 0.0, command = 1.0, step_time = 3.0, response_time = 0.02 }
+friction = { force = 30.0, smoothing_velocity = 0.01 }
+[tire]
+stiffness = 200000.0
+damping = 80.0
+lift_off = true
+[excitation]
+kind = "composite-chirp"
+segments = [
+  { amplitude = 0.004, start_time = 0.0, end_time = 4.0, start_frequency = 0.5, end_frequency = 8.0, taper = 0.5 },
+  { amplitude = 0.002, start_time = 2.0, end_time = 6.0, start_frequency = 20.0, end_frequency = 3.0, taper = 0.3 },
+]
+[integration]
+dt = 0.00025
+output_rate = 1000.0
+[[axis]]
+parameter = "damper.scale"
+values = [0.5, 1.0, 2.0]
+[outputs]
+responses = ["sprung_acceleration"]
+"#;
+    against_mirror(text, 1e-5, 1e-4);
+}
+
+#[test]
+fn unsupported_input_is_a_clear_error_and_auto_falls_back() {
+    let Some(_) = gpu_support::engine() else {
+        return;
+    };
+    let seg = "{ amplitude = 0.001, start_time = 0.0, end_time = 1.0, start_frequency = 1.0, end_frequency = 2.0 }";
+    let text = gpu_support_text(&vec![seg; 5].join(",\n"));
+    let js = jobs(&text, &[]);
+    let gpu = GpuEngine::new().unwrap();
+    let err = gpu.run(&js).unwrap_err().to_string();
+    assert!(
+        err.contains("unsupported on GPU") && err.contains("5 chirp segments"),
+        "{err}"
+    );
+    let fb = FallbackEngine::new(gpu, Box::new(CpuEngine::new(Precision::F64)));
+    let r = fb.run(&js).unwrap();
+    assert_eq!(r.len(), 1);
+    assert!(
+        fb.name().starts_with("cpu-f64 (fell back from gpu-f32"),
+        "{}",
+        fb.name()
+    );
+    assert!(fb.fallback_reason().unwrap().contains("5 chirp segments"));
+}
+
+fn gpu_support_text(segments: &str) -> String {
+    format!(
+        r#"name = "many-segments"
+[vehicle]
+sprung_mass = 300.0
+unsprung_mass = 40.0
+[spring]
+kind = "linear"
+rate = 25000.0
+[damper]
+kind = "linear"
+coefficient = 1500.0
+[tire]
+stiffness = 200000.0
+damping = 0.0
+[excitation]
+kind = "composite-chirp"
+segments = [{segments}]
+[integration]
+dt = 0.00025
+output_rate = 1000.0
+"#
+    )
+}
+
+#[test]
+fn select_names_the_engine_and_why() {
+    let (e, n) = select(EngineChoice::Cpu, Precision::F64).unwrap();
+    assert_eq!(e.name(), "cpu-f64");
+    assert!(n.contains("cpu-f64") && n.contains("--engine cpu"), "{n}");
+    let (e, _) = select(EngineChoice::Cpu, Precision::F32).unwrap();
+    assert_eq!(e.name(), "cpu-f32-mirror");
+    assert_eq!("gpu".parse::<EngineChoice>(), Ok(EngineChoice::Gpu));
+    assert!("fast".parse::<EngineChoice>().is_err());
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    let (e, n) = select(EngineChoice::Auto, Precision::F64).unwrap();
+    assert!(e.name().starts_with("gpu-f32"), "{}", e.name());
+    assert!(
+        n.contains("a GPU adapter is available") && n.contains("f32"),
+        "{n}"
+    );
+    let (e, n) = select(EngineChoice::Gpu, Precision::F32).unwrap();
+    assert!(e.name().contains(&gpu.adapter().name));
+    assert!(n.contains("--engine gpu"), "{n}");
+    let all = list_adapters();
+    assert!(all
+        .iter()
+        .any(|a| a.name == gpu.adapter().name && a.unusable.is_none()));
+    let text = gpu.adapter().to_string();
+    assert!(text.contains("workgroups per dimension") && text.contains(&gpu.adapter().backend));
+}
