@@ -237,7 +237,7 @@ fn unsupported_input_is_a_clear_error_and_auto_falls_back() {
         return;
     };
     let seg = "{ amplitude = 0.001, start_time = 0.0, end_time = 1.0, start_frequency = 1.0, end_frequency = 2.0 }";
-    let text = gpu_support_text(&vec![seg; 5].join(",\n"));
+    let text = gpu_support_text(&[seg; 5].join(",\n"));
     let js = jobs(&text, &[]);
     let gpu = GpuEngine::new().unwrap();
     let err = gpu.run(&js).unwrap_err().to_string();

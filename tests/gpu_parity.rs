@@ -80,6 +80,9 @@ fn gain_diffs(a: &SweepResults, b: &SweepResults, cells: &[usize], r: usize) -> 
         .collect()
 }
 
+/// Reads one array value: (results, variant, response).
+type Getter = Box<dyn Fn(&SweepResults, usize, usize) -> f64>;
+
 fn max(v: &[f64]) -> f64 {
     v.iter().cloned().fold(0.0, f64::max)
 }
@@ -154,7 +157,7 @@ fn bilinear_map_agrees_with_the_mirror_and_the_f64_reference() {
         );
     }
     // every output array: median relative difference GPU vs f64 at most 1e-4
-    let arrays: Vec<(&str, Box<dyn Fn(&SweepResults, usize, usize) -> f64>)> = vec![
+    let arrays: Vec<(&str, Getter)> = vec![
         ("gain", Box::new(|s, i, r| s.variants[i].frf[r].norm())),
         (
             "phase",

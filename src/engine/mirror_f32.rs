@@ -10,7 +10,7 @@
 
 // The polynomial constants are written exactly as in the shader, digits and all, so both sides
 // round the same decimal to f32.
-#![allow(clippy::excessive_precision)]
+#![allow(clippy::excessive_precision, clippy::approx_constant)]
 
 use super::job::{Job, VariantResult};
 use crate::gpu::layout::*;
@@ -315,8 +315,8 @@ impl Kernel<'_> {
 
     fn add_proj(&mut self, row: usize, b: f32, vals: &[f32; 8]) {
         let o = row * CHANNELS;
-        for c in 0..8 {
-            self.proj[o + c] += b * vals[c];
+        for (p, v) in self.proj[o..o + 8].iter_mut().zip(vals) {
+            *p += b * v;
         }
     }
 

@@ -189,10 +189,10 @@ impl GpuEngine {
     }
 
     fn pipeline_for(&self, cache: &mut Cache, k: usize) -> Result<()> {
-        if !cache.pipelines.contains_key(&k) {
+        if let std::collections::hash_map::Entry::Vacant(e) = cache.pipelines.entry(k) {
             let p = pipeline::kernel(&self.ctx.device, k)?;
             self.ctx.check()?;
-            cache.pipelines.insert(k, p);
+            e.insert(p);
         }
         Ok(())
     }

@@ -274,7 +274,7 @@ impl Batch {
             rec_capacity: if record_slots.is_empty() {
                 0
             } else {
-                (steps_per_dispatch / min_dec.min(u64::MAX)) as usize + 2
+                (steps_per_dispatch / min_dec) as usize + 2
             },
             record_slots,
             shader_harmonics,

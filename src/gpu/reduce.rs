@@ -184,9 +184,7 @@ impl Accumulator {
                 let d = &self.proj[i];
                 let row = &mut fh.proj[i];
                 row[0] = d[0];
-                for c in 1..=6 {
-                    row[c] = d[c];
-                }
+                row[1..=6].copy_from_slice(&d[1..=6]);
                 row[1 + TOTAL_TIRE] = d[DEV_TIRE] + w * fh.gram[i];
                 row[8] = d[7];
             }
@@ -207,7 +205,7 @@ impl Accumulator {
         VariantResult {
             outcome: Outcome {
                 steps: self.steps,
-                diverged_at: self.diverged.then(|| self.steps as f64 * job.dt),
+                diverged_at: self.diverged.then_some(self.steps as f64 * job.dt),
             },
             observers: Observers {
                 stats,
