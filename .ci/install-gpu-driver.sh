@@ -26,8 +26,14 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 
 export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq >/dev/null
-$SUDO apt-get install -y -qq --no-install-recommends mesa-vulkan-drivers libvulkan1 >/dev/null
+log=$(mktemp)
+if ! { $SUDO apt-get update -qq && $SUDO apt-get install -y -qq --no-install-recommends mesa-vulkan-drivers libvulkan1; } >"$log" 2>&1; then
+    cat "$log" >&2
+    rm -f "$log"
+    echo "install-gpu-driver: apt-get failed" >&2
+    exit 1
+fi
+rm -f "$log"
 
 if have_driver; then
     echo "install-gpu-driver: installed mesa-vulkan-drivers and libvulkan1"

@@ -128,11 +128,6 @@ impl GpuEngine {
         })
     }
 
-    /// The same device with other options (pipelines are rebuilt on first use).
-    pub fn reopen(&self, opts: GpuOptions) -> Result<Self> {
-        Self::with_options(opts)
-    }
-
     /// The adapter in use.
     pub fn adapter(&self) -> &AdapterSummary {
         &self.ctx.adapter
