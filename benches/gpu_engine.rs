@@ -50,7 +50,10 @@ fn jobs(text: &str, n: usize, steps: u64) -> Vec<Job> {
     let side = (n as f64).sqrt().ceil() as usize;
     (0..n)
         .map(|i| {
-            let (a, b) = ((i / side) as f64 / side as f64, (i % side) as f64 / side as f64);
+            let (a, b) = (
+                (i / side) as f64 / side as f64,
+                (i % side) as f64 / side as f64,
+            );
             let amplitude = 0.001 * 50f64.powf(a);
             let frequency = 0.5 * 60f64.powf(b);
             let mut j = base.clone();
@@ -91,7 +94,10 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(100))
         .measurement_time(Duration::from_secs(2));
-    let models = [("bilinear", BILINEAR.to_string()), ("nonlinear", default_model())];
+    let models = [
+        ("bilinear", BILINEAR.to_string()),
+        ("nonlinear", default_model()),
+    ];
     for (name, text) in &models {
         for &(n, steps) in &[(1024usize, 4_000u64), (16_384, 400), (131_072, 64)] {
             let js = jobs(text, n, steps);
