@@ -77,6 +77,10 @@ pub enum Error {
         /// Batches of this run (or shard).
         total: usize,
     },
+    /// The GPU engine: no adapter, a lost device, a failed map, a truncated dispatch, or a
+    /// feature the shader does not support (the message says which).
+    #[error("GPU: {0}")]
+    Gpu(String),
     /// Anything else with a message.
     #[error("{0}")]
     Other(String),

@@ -17,6 +17,7 @@ pub mod commands;
 pub mod engine;
 pub mod error;
 pub mod excitation;
+pub mod gpu;
 pub mod io;
 pub mod model;
 pub mod observe;

@@ -39,7 +39,12 @@ enum Command {
         /// directories with `frfsweep merge`.
         #[arg(long, value_parser = parse_shard)]
         shard: Option<(usize, usize)>,
+        /// auto (a hardware GPU when one exists, else the CPU engine), cpu, or gpu.
+        #[arg(long, default_value = "auto")]
+        engine: frfsweep::engine::select::EngineChoice,
     },
+    /// List the GPU adapters wgpu finds (honours WGPU_BACKEND).
+    Devices,
     /// Validate a sweep file and print what a run would take, without running it.
     Check {
         /// Sweep file (TOML); the embedded default when omitted.
@@ -183,7 +188,24 @@ fn main() -> std::process::ExitCode {
     }
 }
 
+/// Mesa's drivers complain on stderr when `XDG_RUNTIME_DIR` is unset: give them a private one.
+fn quiet_gpu_drivers() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        let dir = std::env::temp_dir().join(format!("frfsweep-xdg-{}", std::process::id()));
+        if std::fs::create_dir_all(&dir).is_ok() {
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::PermissionsExt;
+                let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
+            }
+            // Single-threaded here: no other thread reads the environment yet.
+            std::env::set_var("XDG_RUNTIME_DIR", &dir);
+        }
+    }
+}
+
 fn real_main() -> Result<()> {
+    quiet_gpu_drivers();
     let cli = Cli::parse();
     match cli.command {
         Command::Run {
@@ -193,8 +215,14 @@ fn real_main() -> Result<()> {
             batch_size,
             resume,
             shard,
+            engine,
         } => {
             let f = load(&file)?;
+            let (engine, notice) =
+                frfsweep::engine::select::select(engine, f.spec.integration.precision)?;
+            if !quiet {
+                eprintln!("{notice}");
+            }
             let opts = RunOptions {
                 out,
                 quiet,
@@ -203,7 +231,8 @@ fn real_main() -> Result<()> {
                 shard: shard.unwrap_or((0, 1)),
             };
             install_ctrl_c();
-            let s = run::run(&f, &opts).with_context(|| format!("running {}", f.source.name))?;
+            let s = run::run_on(engine.as_ref(), &f, &opts)
+                .with_context(|| format!("running {}", f.source.name))?;
             if let Some(v) = &s.validation {
                 println!(
                     "linear model vs analytic FRF ({}, {:.2}-{:.2} Hz, {} points):",
@@ -285,6 +314,15 @@ fn real_main() -> Result<()> {
             );
         }
         Command::Default => print!("{}", frfsweep::sweep::DEFAULT_SWEEP),
+        Command::Devices => {
+            let all = frfsweep::gpu::list_adapters();
+            if all.is_empty() {
+                println!("no GPU adapter (the CPU engine will be used)");
+            }
+            for a in all {
+                println!("{a}");
+            }
+        }
         Command::Merge { shards, out } => {
             let s = frfsweep::commands::merge::merge(&shards, &out)?;
             println!(

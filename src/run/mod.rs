@@ -390,7 +390,9 @@ pub fn run_batch(
         .into_par_iter()
         .map(|i| file.plan(i))
         .collect::<Result<_>>()?;
-    tabulate_roads(&mut plans, roads);
+    if engine.tabulated_roads() {
+        tabulate_roads(&mut plans, roads);
+    }
     let responses = plans[0].responses.clone();
     let band = plans[0]
         .spectral
