@@ -11,6 +11,7 @@
 //! - [`spectral`]: windows, Welch PSD/CSD, H1/H2/coherence, streaming accumulators (scipy semantics).
 //! - [`io`]: measured time histories (CSV, `.npy`) in and out.
 //! - [`output`]: run directories, `.npy`, CSV and manifests, written atomically.
+//! - [`study`]: the paper's studies (linear / bilinear fits, ablation, EUSAMA, optimisation, report).
 
 pub mod analytic;
 pub mod commands;
@@ -24,6 +25,7 @@ pub mod output;
 pub mod plot;
 pub mod run;
 pub mod spectral;
+pub mod study;
 pub mod sweep;
 
 pub use error::{Error, Result};

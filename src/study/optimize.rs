@@ -1,0 +1,867 @@
+//! `frfsweep optimize`: comfort, road holding and rattle space of every damper of a parameter
+//! grid over a set of road conditions, and the Pareto front of comfort against road holding.
+//!
+//! # Metrics per variant and condition
+//!
+//! ```text
+//! comfort        a_rms = RMS z̈_M                          (m/s²)
+//!                a_w   = sqrt(∫ |W_k(f)|² G_aa(f) df)      (m/s², ISO 2631-1 W_k, see [`super::iso2631`])
+//! road holding   ΔF_rms / W = RMS ΔF_t / ((M + m) g)       (1)
+//!                EU    = EUSAMA index of the same car       (%, one 0-25 Hz test per damper)
+//! rattle space   peak |z_m - z_M|, RMS (z_m - z_M)         (m, about static)
+//!                bump-stop contact time = fraction × measured duration (s)
+//! ```
+//!
+//! `G_aa` is the Welch PSD of the sprung acceleration, accumulated while the run integrates
+//! (memory independent of duration). The run keeps H1, H2 of the response against the road;
+//! since `H1 = P_xy / P_xx` and `H2 = P_yy / P_xy*`, `|H1| |H2| P_xx = P_yy` exactly, and the
+//! road's `P_xx` is the same Welch estimate of the (known, deterministic) road input.
+//!
+//! # Pareto front
+//!
+//! Both objectives are minimised: comfort (`a_w`, or `a_rms` without weighting) and road
+//! holding (`ΔF_rms / W`, or `-EU`). A feasible variant (rattle-space limits met, not
+//! diverged) is on the front when no other feasible variant is at least as good in both and
+//! better in one ([`pareto_front`]). With several conditions, each has its front, and a
+//! combined front ranks the mean over conditions of each metric divided by its median over
+//! the variants of that condition.
+
+use super::eusama;
+use super::iso2631;
+use super::output::{StudyDir, Table};
+use super::{fmt, since};
+use crate::error::{Error, Result};
+use crate::excitation::Excitation;
+use crate::model::Response;
+use crate::plot::{self, Format, HeatMap, ScatterPlot};
+use crate::sweep::spec::ExcitationKind;
+use crate::sweep::SweepFile;
+use serde_json::json;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Indices of the non-dominated points among the `feasible` ones, minimising both
+/// coordinates, in order of increasing first coordinate. Exact duplicates of a front point
+/// are on the front too (neither dominates the other). `O(n log n)`.
+pub fn pareto_front(points: &[(f64, f64)], feasible: &[bool]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..points.len())
+        .filter(|&i| {
+            feasible.get(i).copied().unwrap_or(false)
+                && points[i].0.is_finite()
+                && points[i].1.is_finite()
+        })
+        .collect();
+    idx.sort_by(|&a, &b| {
+        points[a]
+            .0
+            .total_cmp(&points[b].0)
+            .then(points[a].1.total_cmp(&points[b].1))
+    });
+    let mut front = Vec::new();
+    let mut best: Option<(f64, f64)> = None;
+    for i in idx {
+        let (x, y) = points[i];
+        match best {
+            None => {
+                front.push(i);
+                best = Some((x, y));
+            }
+            Some((bx, by)) => {
+                if y < by {
+                    front.push(i);
+                    best = Some((x, y));
+                } else if y == by && x == bx {
+                    front.push(i);
+                }
+            }
+        }
+    }
+    front
+}
+
+/// Indices of the non-dominated rows of `points` (any number of objectives, all minimised;
+/// rows with a non-finite value excluded). `O(n²)`: the reference for [`pareto_front`].
+pub fn non_dominated(points: &[Vec<f64>]) -> Vec<usize> {
+    let ok = |p: &Vec<f64>| p.iter().all(|v| v.is_finite());
+    let dominates = |a: &Vec<f64>, b: &Vec<f64>| {
+        a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+    };
+    (0..points.len())
+        .filter(|&i| ok(&points[i]) && !points.iter().any(|q| ok(q) && dominates(q, &points[i])))
+        .collect()
+}
+
+/// The road-holding objective.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RoadHolding {
+    /// RMS dynamic tire load over static load (minimised).
+    Rms,
+    /// EUSAMA index (maximised).
+    Eusama,
+}
+
+/// One road condition: a label and the excitation keys it sets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Condition {
+    /// E.g. `class C, 20 m/s`.
+    pub label: String,
+    /// Dotted keys and values.
+    pub sets: Vec<(String, toml::Value)>,
+}
+
+/// Options of the command.
+#[derive(Debug, Clone)]
+pub struct OptimizeOptions {
+    /// The damper grid (axes) on a base excitation (`iso8608`, or any kind with an amplitude).
+    pub file: SweepFile,
+    /// ISO 8608 classes (`A`..`H`); empty: the file's.
+    pub classes: Vec<String>,
+    /// Speeds (m/s); empty: the file's.
+    pub speeds: Vec<f64>,
+    /// Excitation amplitudes (m) for non-road excitations; empty: the file's.
+    pub amplitudes: Vec<f64>,
+    /// ISO 2631-1 `W_k` weighting of the comfort metric.
+    pub weighting: bool,
+    /// Run the EUSAMA test on every damper.
+    pub eusama: bool,
+    /// Road-holding objective.
+    pub road_holding: RoadHolding,
+    /// Limit on the peak suspension deflection (m).
+    pub max_deflection: Option<f64>,
+    /// Limit on the bump-stop contact fraction (1).
+    pub max_bump_stop: Option<f64>,
+    /// Welch resolution of the comfort PSD (Hz).
+    pub resolution: f64,
+    /// Variants per EUSAMA chunk.
+    pub chunk: usize,
+    /// Output directory.
+    pub out: PathBuf,
+    /// Figure formats.
+    pub formats: Vec<Format>,
+}
+
+/// Metrics of one variant under one condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Metrics {
+    /// RMS sprung acceleration (m/s²).
+    pub a_rms: f64,
+    /// `W_k`-weighted RMS sprung acceleration (m/s²), NaN without weighting.
+    pub a_w: f64,
+    /// RMS dynamic tire load over static load (1).
+    pub tire_load_ratio: f64,
+    /// EUSAMA index (%), NaN when not run.
+    pub eu_percent: f64,
+    /// Peak suspension deflection about static (m).
+    pub deflection_peak: f64,
+    /// RMS suspension deflection (m).
+    pub deflection_rms: f64,
+    /// Bump-stop contact fraction (1).
+    pub bump_stop_fraction: f64,
+    /// Bump-stop contact time (s).
+    pub bump_stop_time: f64,
+    /// Lift-off fraction (1).
+    pub lift_off_fraction: f64,
+    /// Whether the run diverged.
+    pub diverged: bool,
+}
+
+/// What the optimisation found.
+#[derive(Debug, Clone)]
+pub struct OptimizeReport {
+    /// The conditions.
+    pub conditions: Vec<Condition>,
+    /// `metrics[c][i]`: condition `c`, variant `i`.
+    pub metrics: Vec<Vec<Metrics>>,
+    /// Feasibility per condition and variant.
+    pub feasible: Vec<Vec<bool>>,
+    /// Front per condition (variant indices).
+    pub fronts: Vec<Vec<usize>>,
+    /// Combined front (several conditions), else the first condition's.
+    pub combined_front: Vec<usize>,
+    /// Variants per condition.
+    pub variants: usize,
+    /// RK4 steps over everything.
+    pub variant_steps: u64,
+    /// Wall time (s).
+    pub seconds: f64,
+}
+
+fn conditions(o: &OptimizeOptions) -> Result<Vec<Condition>> {
+    let e = &o.file.spec.excitation;
+    if e.kind == ExcitationKind::Iso8608 {
+        if !o.amplitudes.is_empty() {
+            return Err(Error::Other(
+                "--amplitude is for non-road excitations; an iso8608 road takes --class and --speed"
+                    .into(),
+            ));
+        }
+        let classes = if o.classes.is_empty() {
+            vec![e.class.clone().unwrap_or_default()]
+        } else {
+            o.classes.clone()
+        };
+        let speeds = if o.speeds.is_empty() {
+            vec![e.speed.unwrap_or(f64::NAN)]
+        } else {
+            o.speeds.clone()
+        };
+        let mut out = Vec::new();
+        for c in &classes {
+            for &v in &speeds {
+                if !(v > 0.0 && v.is_finite()) {
+                    return Err(Error::Other(format!(
+                        "--speed must be positive in m/s (got {v})"
+                    )));
+                }
+                out.push(Condition {
+                    label: format!("class {c}, {} m/s", fmt(v)),
+                    sets: vec![
+                        ("excitation.class".into(), toml::Value::String(c.clone())),
+                        ("excitation.speed".into(), toml::Value::Float(v)),
+                    ],
+                });
+            }
+        }
+        Ok(out)
+    } else {
+        if !o.classes.is_empty() || !o.speeds.is_empty() {
+            return Err(Error::Other(
+                "--class and --speed need excitation.kind = \"iso8608\" in the file".into(),
+            ));
+        }
+        if o.amplitudes.is_empty() {
+            return Ok(vec![Condition {
+                label: "as in the file".into(),
+                sets: vec![],
+            }]);
+        }
+        o.amplitudes
+            .iter()
+            .map(|&a| {
+                if a > 0.0 && a.is_finite() {
+                    Ok(Condition {
+                        label: format!("amplitude {} mm", fmt(1000.0 * a)),
+                        sets: vec![("excitation.amplitude".into(), toml::Value::Float(a))],
+                    })
+                } else {
+                    Err(Error::Other(format!(
+                        "--amplitude must be positive in m (got {a})"
+                    )))
+                }
+            })
+            .collect()
+    }
+}
+
+/// The road's Welch PSD on the run's output samples (the same samples the spectral observer
+/// sees: every decimated step from `measure_start`).
+fn road_psd(plan: &crate::sweep::Plan) -> Result<crate::spectral::Psd> {
+    let s = plan
+        .spectral
+        .as_ref()
+        .ok_or_else(|| Error::Other("internal: no spectral plan".into()))?;
+    let dt_out = plan.dt * plan.decimation as f64;
+    let last = plan.steps / plan.decimation as u64;
+    let x: Vec<f64> = (0..=last)
+        .map(|m| (m * plan.decimation as u64) as f64 * plan.dt)
+        .filter(|&t| t >= plan.measure_start - 1e-12)
+        .map(|t| plan.excitation.eval(t).z)
+        .collect();
+    let _ = dt_out;
+    Ok(crate::spectral::welch(&x, &s.options)?)
+}
+
+/// The one-sided PSD of response index `k` of a variant: `|H1| |H2| P_xx` on the variant's
+/// band, with the road PSD `pxx` on the full grid.
+pub fn response_psd(
+    s: &crate::run::results::SpectralFrf,
+    k: usize,
+    road: &crate::spectral::Psd,
+) -> (Vec<f64>, Vec<f64>) {
+    let offset = road
+        .freqs
+        .iter()
+        .position(|&f| s.freqs.first().is_some_and(|&g| (f - g).abs() < 1e-9))
+        .unwrap_or(0);
+    let psd = (0..s.freqs.len())
+        .map(|j| {
+            let p = s.h1[k][j].norm() * s.h2[k][j].norm() * road.pxx[offset + j];
+            if p.is_finite() {
+                p
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    (s.freqs.clone(), psd)
+}
+
+fn condition_file(o: &OptimizeOptions, c: &Condition) -> Result<SweepFile> {
+    let name = format!("{} [{}]", o.file.source.name, c.label);
+    super::derive(&o.file, &name, |t| {
+        for (k, v) in &c.sets {
+            super::set_value(t, k, v.clone())?;
+        }
+        let mut out = match t.remove("outputs") {
+            Some(toml::Value::Table(x)) => x,
+            _ => toml::Table::new(),
+        };
+        out.remove("record");
+        out.remove("histogram");
+        out.insert(
+            "responses".into(),
+            toml::Value::Array(
+                ["sprung_acceleration", "tire_force", "suspension_deflection"]
+                    .map(|s| toml::Value::String(s.into()))
+                    .to_vec(),
+            ),
+        );
+        t.insert("outputs".into(), toml::Value::Table(out));
+        t.remove("spectral");
+        if o.weighting {
+            let mut s = toml::Table::new();
+            s.insert("resolution".into(), toml::Value::Float(o.resolution));
+            s.insert("overlap".into(), toml::Value::Float(0.5));
+            s.insert("window".into(), toml::Value::String("hann".into()));
+            s.insert("detrend".into(), toml::Value::String("constant".into()));
+            // W_k band-limits at 0.4 and 100 Hz; above 100 Hz it is under 0.09 and falling.
+            s.insert("band".into(), super::floats(&[0.0, 100.0]));
+            t.insert("spectral".into(), toml::Value::Table(s));
+        }
+        Ok(())
+    })
+}
+
+fn eusama_file(o: &OptimizeOptions) -> Result<SweepFile> {
+    let f = super::derive(&o.file, &format!("{} [EUSAMA]", o.file.source.name), |t| {
+        let mut e = toml::Table::new();
+        e.insert("kind".into(), toml::Value::String("eusama".into()));
+        e.insert("amplitude".into(), toml::Value::Float(0.003));
+        e.insert("duration".into(), toml::Value::Float(25.0));
+        t.insert("excitation".into(), toml::Value::Table(e));
+        t.remove("spectral");
+        Ok(())
+    })?;
+    eusama::prepare(&f, None, None)
+}
+
+/// Runs every condition (and the EUSAMA test) and writes the directory.
+pub fn run(o: &OptimizeOptions) -> Result<OptimizeReport> {
+    let t0 = Instant::now();
+    if let Some(d) = o.max_deflection {
+        if d.is_nan() || d <= 0.0 {
+            return Err(Error::Other(format!(
+                "--max-deflection must be positive in m (got {d})"
+            )));
+        }
+    }
+    if let Some(b) = o.max_bump_stop {
+        if !(0.0..=1.0).contains(&b) {
+            return Err(Error::Other(format!(
+                "--max-bump-stop is a fraction in [0, 1] (got {b})"
+            )));
+        }
+    }
+    if o.road_holding == RoadHolding::Eusama && !o.eusama {
+        return Err(Error::Other(
+            "--road-holding eusama needs the EUSAMA test (drop --no-eusama)".into(),
+        ));
+    }
+    if !(o.resolution > 0.0 && o.resolution.is_finite()) {
+        return Err(Error::Other(format!(
+            "--resolution must be positive in Hz (got {})",
+            o.resolution
+        )));
+    }
+    let conds = conditions(o)?;
+    let n = o.file.len();
+    let mut steps = 0u64;
+    let eu: Vec<f64> = if o.eusama {
+        let f = eusama_file(o)?;
+        let (r, _) = eusama::evaluate(&f, o.chunk, 0.25, &[])?;
+        steps += (f.plan(0)?.steps) * n as u64;
+        r.iter().map(|x| x.eu_percent).collect()
+    } else {
+        vec![f64::NAN; n]
+    };
+    let mut metrics = Vec::new();
+    for c in &conds {
+        let f = condition_file(o, c)?;
+        if o.weighting {
+            let fs = 1.0 / (f.plan(0)?.dt * f.plan(0)?.decimation as f64);
+            if iso2631::WkFilter::new(fs).is_none() {
+                return Err(f.source.invalid(
+                    "integration.output_rate",
+                    format!("{fs} Hz: the W_k weighting needs an output rate above 200 Hz (or pass --no-weighting)"),
+                ));
+            }
+        }
+        let res = super::simulate(&f)?;
+        steps += res.variants.iter().map(|v| v.steps).sum::<u64>();
+        let psd = if o.weighting {
+            Some(road_psd(&res.plans[0])?)
+        } else {
+            None
+        };
+        let k = |r: Response| {
+            res.responses
+                .iter()
+                .position(|&x| x == r)
+                .expect("reported")
+        };
+        let (ka, kf, kd) = (
+            k(Response::SprungAcceleration),
+            k(Response::TireForce),
+            k(Response::SuspensionDeflection),
+        );
+        let mut m = Vec::with_capacity(n);
+        for (i, v) in res.variants.iter().enumerate() {
+            let p = &res.plans[i];
+            let w = p.car.system()?.equilibrium.wheel_load;
+            // A variant whose road differs from variant 0's (an axis on the road) gets its own PSD.
+            let own;
+            let road = match (&psd, &res.plans[0].excitation, &p.excitation) {
+                (Some(ps), Excitation::Sampled(a), Excitation::Sampled(b))
+                    if std::sync::Arc::ptr_eq(a, b) =>
+                {
+                    Some(ps)
+                }
+                (Some(ps), a, b) if a == b => Some(ps),
+                (Some(_), _, _) => {
+                    own = road_psd(p)?;
+                    Some(&own)
+                }
+                (None, _, _) => None,
+            };
+            let a_w = match (road, &v.spectra) {
+                (Some(ps), Some(s)) => {
+                    let (fr, g) = response_psd(s, ka, ps);
+                    iso2631::weighted_rms_from_psd(&fr, &g, iso2631::wk_gain)
+                }
+                _ => f64::NAN,
+            };
+            let measured = p.duration() - p.measure_start;
+            let diverged = !v.diverged_at.is_nan();
+            m.push(Metrics {
+                a_rms: v.rms[ka],
+                a_w,
+                tire_load_ratio: v.rms[kf] / w,
+                eu_percent: eu[i],
+                deflection_peak: v.peak[kd],
+                deflection_rms: v.rms[kd],
+                bump_stop_fraction: v.bump_stop_fraction,
+                bump_stop_time: v.bump_stop_fraction * measured,
+                lift_off_fraction: v.lift_off_fraction,
+                diverged,
+            });
+        }
+        metrics.push(m);
+    }
+    let feasible: Vec<Vec<bool>> = metrics
+        .iter()
+        .map(|ms| {
+            ms.iter()
+                .map(|m| {
+                    !m.diverged
+                        && o.max_deflection.is_none_or(|d| m.deflection_peak <= d)
+                        && o.max_bump_stop.is_none_or(|b| m.bump_stop_fraction <= b)
+                })
+                .collect()
+        })
+        .collect();
+    let obj = |m: &Metrics| -> (f64, f64) {
+        (
+            if o.weighting { m.a_w } else { m.a_rms },
+            match o.road_holding {
+                RoadHolding::Rms => m.tire_load_ratio,
+                RoadHolding::Eusama => -m.eu_percent,
+            },
+        )
+    };
+    let fronts: Vec<Vec<usize>> = metrics
+        .iter()
+        .zip(&feasible)
+        .map(|(ms, fe)| pareto_front(&ms.iter().map(obj).collect::<Vec<_>>(), fe))
+        .collect();
+    let combined_points = combined(&metrics, &obj);
+    let combined_feasible: Vec<bool> = (0..n).map(|i| feasible.iter().all(|f| f[i])).collect();
+    let combined_front = if conds.len() > 1 {
+        pareto_front(&combined_points, &combined_feasible)
+    } else {
+        fronts[0].clone()
+    };
+    let report = OptimizeReport {
+        conditions: conds,
+        metrics,
+        feasible,
+        fronts,
+        combined_front,
+        variants: n,
+        variant_steps: steps,
+        seconds: since(t0),
+    };
+    write(o, &report, &combined_points, &obj)?;
+    Ok(OptimizeReport {
+        seconds: since(t0),
+        ..report
+    })
+}
+
+/// Mean over conditions of each objective divided by its median over the variants.
+fn combined(metrics: &[Vec<Metrics>], obj: &dyn Fn(&Metrics) -> (f64, f64)) -> Vec<(f64, f64)> {
+    let n = metrics[0].len();
+    let median = |mut v: Vec<f64>| -> f64 {
+        v.retain(|x| x.is_finite());
+        if v.is_empty() {
+            return f64::NAN;
+        }
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut out = vec![(0.0, 0.0); n];
+    for ms in metrics {
+        let pts: Vec<(f64, f64)> = ms.iter().map(obj).collect();
+        let m0 = median(pts.iter().map(|p| p.0).collect()).abs();
+        let m1 = median(pts.iter().map(|p| p.1).collect()).abs();
+        for (o, p) in out.iter_mut().zip(&pts) {
+            o.0 += p.0 / m0 / metrics.len() as f64;
+            o.1 += p.1 / m1 / metrics.len() as f64;
+        }
+    }
+    out
+}
+
+fn write(
+    o: &OptimizeOptions,
+    r: &OptimizeReport,
+    combined_points: &[(f64, f64)],
+    obj: &dyn Fn(&Metrics) -> (f64, f64),
+) -> Result<()> {
+    let mut d = StudyDir::create(&o.out, &o.formats)?;
+    let f = &o.file;
+    let pnames: Vec<String> = f.axes.iter().map(|a| a.parameter.clone()).collect();
+    let mut header = vec!["condition".to_string(), "variant".to_string()];
+    header.extend(pnames.iter().cloned());
+    let metric_names = [
+        "a_rms_m_s2",
+        "a_w_m_s2",
+        "tire_load_ratio",
+        "eu_percent",
+        "deflection_peak_m",
+        "deflection_rms_m",
+        "bump_stop_fraction",
+        "bump_stop_time_s",
+        "lift_off_fraction",
+        "diverged",
+        "feasible",
+        "pareto",
+    ];
+    header.extend(metric_names.iter().map(|s| s.to_string()));
+    let values = |m: &Metrics| -> [f64; 10] {
+        [
+            m.a_rms,
+            m.a_w,
+            m.tire_load_ratio,
+            m.eu_percent,
+            m.deflection_peak,
+            m.deflection_rms,
+            m.bump_stop_fraction,
+            m.bump_stop_time,
+            m.lift_off_fraction,
+            if m.diverged { 1.0 } else { 0.0 },
+        ]
+    };
+    let mut rows = Vec::new();
+    for (c, ms) in r.metrics.iter().enumerate() {
+        for (i, m) in ms.iter().enumerate() {
+            let mut row = vec![c as f64, i as f64];
+            row.extend(f.parameters(i));
+            row.extend(values(m));
+            row.push(if r.feasible[c][i] { 1.0 } else { 0.0 });
+            row.push(if r.fronts[c].contains(&i) { 1.0 } else { 0.0 });
+            rows.push(row);
+        }
+    }
+    d.csv("metrics.csv", &header, rows)?;
+    let mut shape = vec![r.conditions.len()];
+    shape.extend(if f.axes.is_empty() {
+        vec![1]
+    } else {
+        f.shape()
+    });
+    for (q, name) in metric_names.iter().take(10).enumerate() {
+        let data: Vec<f64> = r
+            .metrics
+            .iter()
+            .flat_map(|ms| ms.iter().map(move |m| values(m)[q]))
+            .collect();
+        d.npy(&format!("{name}.npy"), &shape, &data)?;
+    }
+    for a in &f.axes {
+        d.npy(
+            &format!("axis_{}.npy", a.parameter.replace('.', "_")),
+            &[a.values.len()],
+            &a.values,
+        )?;
+    }
+    let comfort_name = if o.weighting {
+        "a_w [m/s^2] (ISO 2631-1 Wk)"
+    } else {
+        "a_rms [m/s^2]"
+    };
+    let holding_name = match o.road_holding {
+        RoadHolding::Rms => "RMS dynamic tire load / static load [1]",
+        RoadHolding::Eusama => "-EU [%]",
+    };
+    // Pareto table (CSV) and figures.
+    let mut ph = vec!["front".to_string(), "variant".to_string()];
+    ph.extend(pnames.iter().cloned());
+    ph.extend(["comfort", "road_holding"].map(String::from));
+    let mut prows = Vec::new();
+    for (c, front) in r.fronts.iter().enumerate() {
+        for &i in front {
+            let (x, y) = obj(&r.metrics[c][i]);
+            let mut row = vec![c as f64, i as f64];
+            row.extend(f.parameters(i));
+            row.extend([x, y]);
+            prows.push(row);
+        }
+    }
+    if r.conditions.len() > 1 {
+        for &i in &r.combined_front {
+            let (x, y) = combined_points[i];
+            let mut row = vec![-1.0, i as f64];
+            row.extend(f.parameters(i));
+            row.extend([x, y]);
+            prows.push(row);
+        }
+    }
+    d.csv("pareto.csv", &ph, prows)?;
+    let mut ct = Table::new(
+        "Conditions, Pareto fronts and extreme variants",
+        &[
+            "condition",
+            "variants",
+            "feasible",
+            "front size",
+            "best comfort: variant",
+            comfort_name,
+            "best road holding: variant",
+            holding_name,
+        ],
+    );
+    for (c, cond) in r.conditions.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = r.metrics[c].iter().map(obj).collect();
+        let front = &r.fronts[c];
+        let (bc, bh) = match (front.first(), front.last()) {
+            (Some(&a), Some(&b)) => (a, b),
+            _ => (usize::MAX, usize::MAX),
+        };
+        let get = |i: usize, q: usize| {
+            if i == usize::MAX {
+                "-".to_string()
+            } else if q == 0 {
+                fmt(pts[i].0)
+            } else {
+                fmt(pts[i].1)
+            }
+        };
+        ct.row(vec![
+            cond.label.clone(),
+            r.variants.to_string(),
+            r.feasible[c].iter().filter(|&&x| x).count().to_string(),
+            front.len().to_string(),
+            describe(f, bc),
+            get(bc, 0),
+            describe(f, bh),
+            get(bh, 1),
+        ]);
+    }
+    d.table(ct);
+    let front_show = if r.conditions.len() > 1 {
+        &r.combined_front
+    } else {
+        &r.fronts[0]
+    };
+    let mut hdr: Vec<&str> = vec!["variant"];
+    hdr.extend(pnames.iter().map(|s| s.as_str()));
+    hdr.extend([
+        "a_rms [m/s^2]",
+        "a_w [m/s^2]",
+        "dF_rms / W",
+        "EU [%]",
+        "peak deflection [mm]",
+        "bump stop [s]",
+    ]);
+    let mut ft = Table::new(
+        format!(
+            "Pareto front ({}; metrics of {})",
+            if r.conditions.len() > 1 {
+                "combined over conditions"
+            } else {
+                "the condition"
+            },
+            r.conditions[0].label
+        ),
+        &hdr,
+    );
+    let step = (front_show.len() / 40).max(1);
+    for &i in front_show.iter().step_by(step) {
+        let m = &r.metrics[0][i];
+        let mut row = vec![i.to_string()];
+        row.extend(f.parameters(i).iter().map(|&v| fmt(v)));
+        row.extend([
+            fmt(m.a_rms),
+            fmt(m.a_w),
+            fmt(m.tire_load_ratio),
+            fmt(m.eu_percent),
+            fmt(1000.0 * m.deflection_peak),
+            fmt(m.bump_stop_time),
+        ]);
+        ft.row(row);
+    }
+    d.table(ft);
+    for (c, cond) in r.conditions.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = r.metrics[c].iter().map(obj).collect();
+        let keep: Vec<usize> = (0..pts.len()).filter(|&i| r.feasible[c][i]).collect();
+        let pos = |i: usize| keep.iter().position(|&k| k == i);
+        let highlight: Vec<usize> = r.fronts[c].iter().filter_map(|&i| pos(i)).collect();
+        if keep.is_empty() {
+            continue;
+        }
+        d.plot(&format!("pareto_{c}"), |out| {
+            plot::scatter(
+                out,
+                &ScatterPlot {
+                    title: format!("Comfort against road holding: {}", cond.label),
+                    x_label: format!("Comfort: {comfort_name}"),
+                    y_label: format!("Road holding: {holding_name}"),
+                    x: keep.iter().map(|&i| pts[i].0).collect(),
+                    y: keep.iter().map(|&i| pts[i].1).collect(),
+                    label: format!("{} feasible variants", keep.len()),
+                    highlight,
+                    highlight_label: format!("Pareto front ({})", r.fronts[c].len()),
+                    connect_highlight: true,
+                    log_x: false,
+                    log_y: false,
+                },
+            )
+        })?;
+    }
+    if r.conditions.len() > 1 {
+        let keep: Vec<usize> = (0..r.variants)
+            .filter(|&i| r.feasible.iter().all(|fe| fe[i]))
+            .collect();
+        let highlight: Vec<usize> = r
+            .combined_front
+            .iter()
+            .filter_map(|&i| keep.iter().position(|&k| k == i))
+            .collect();
+        if !keep.is_empty() {
+            d.plot("pareto_combined", |out| {
+                plot::scatter(
+                    out,
+                    &ScatterPlot {
+                        title: "Comfort against road holding, all conditions".into(),
+                        x_label: "Comfort / median (mean over conditions)".into(),
+                        y_label: "Road holding / median (mean over conditions)".into(),
+                        x: keep.iter().map(|&i| combined_points[i].0).collect(),
+                        y: keep.iter().map(|&i| combined_points[i].1).collect(),
+                        label: format!("{} feasible variants", keep.len()),
+                        highlight,
+                        highlight_label: format!("Pareto front ({})", r.combined_front.len()),
+                        connect_highlight: true,
+                        log_x: false,
+                        log_y: false,
+                    },
+                )
+            })?;
+        }
+    }
+    // Maps over a two-axis damper grid (first condition).
+    let inc = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
+    if f.axes.len() == 2 && f.axes.iter().all(|a| inc(&a.values)) {
+        let (a0, a1) = (&f.axes[0], &f.axes[1]);
+        type Map<'a> = (&'a str, &'a str, Box<dyn Fn(&Metrics) -> f64 + 'a>);
+        let maps: [Map; 3] = [
+            (
+                "map_comfort",
+                comfort_name,
+                Box::new(|m: &Metrics| obj(m).0),
+            ),
+            (
+                "map_tire_load",
+                "RMS dynamic tire load / static load [1]",
+                Box::new(|m: &Metrics| m.tire_load_ratio),
+            ),
+            (
+                "map_deflection",
+                "Peak suspension deflection [m]",
+                Box::new(|m: &Metrics| m.deflection_peak),
+            ),
+        ];
+        for (stem, label, g) in maps {
+            let z: Vec<f64> = r.metrics[0].iter().map(&g).collect();
+            d.plot(stem, |out| {
+                plot::heatmap(
+                    out,
+                    &HeatMap {
+                        title: format!("{label}: {}", r.conditions[0].label),
+                        x: a1.values.clone(),
+                        y: a0.values.clone(),
+                        z,
+                        x_label: a1.parameter.clone(),
+                        y_label: a0.parameter.clone(),
+                        z_label: label.to_string(),
+                        log_x: false,
+                        log_y: false,
+                        log_z: false,
+                    },
+                )
+            })?;
+        }
+    }
+    let summary = json!({
+        "variants_per_condition": r.variants,
+        "conditions": r.conditions.iter().map(|c| c.label.clone()).collect::<Vec<_>>(),
+        "comfort": if o.weighting { "a_w: ISO 2631-1 Wk-weighted RMS sprung acceleration from the Welch PSD (m/s^2)" } else { "RMS sprung acceleration (m/s^2)" },
+        "road_holding": match o.road_holding { RoadHolding::Rms => "RMS dynamic tire load / static wheel load", RoadHolding::Eusama => "EUSAMA index (maximised)" },
+        "constraints": {"max_deflection_m": o.max_deflection, "max_bump_stop_fraction": o.max_bump_stop},
+        "front_sizes": r.fronts.iter().map(|f| f.len()).collect::<Vec<_>>(),
+        "combined_front_size": r.combined_front.len(),
+        "feasible": r.feasible.iter().map(|f| f.iter().filter(|&&x| x).count()).collect::<Vec<_>>(),
+        "eusama": o.eusama,
+        "variant_steps": r.variant_steps,
+        "seconds": since_report(r),
+    });
+    d.json("optimize.json", &summary)?;
+    d.finish(
+        "optimize",
+        "Damper optimisation: comfort, road holding, rattle space",
+        summary,
+    )?;
+    Ok(())
+}
+
+fn since_report(r: &OptimizeReport) -> f64 {
+    r.seconds
+}
+
+fn describe(f: &SweepFile, i: usize) -> String {
+    if i == usize::MAX {
+        return "-".into();
+    }
+    let p: Vec<String> = f
+        .axes
+        .iter()
+        .zip(f.parameters(i))
+        .map(|(a, v)| {
+            format!(
+                "{} = {}",
+                a.parameter.rsplit('.').next().unwrap_or(""),
+                fmt(v)
+            )
+        })
+        .collect();
+    format!("{i} ({})", p.join(", "))
+}

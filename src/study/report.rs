@@ -1,0 +1,468 @@
+//! `frfsweep report DIR`: `report.md` and `report.html` of a run or study directory, from its
+//! `manifest.json`: the key numbers as tables, every PNG figure, and the list of files, so a
+//! result can be read without a notebook. The HTML is self-contained apart from the image
+//! files it shows (no scripts, no external styles).
+
+use crate::error::{Error, Result};
+use crate::output::write_string;
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// A table of the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportTable {
+    /// Caption.
+    pub title: String,
+    /// Column names.
+    pub header: Vec<String>,
+    /// Cells.
+    pub rows: Vec<Vec<String>>,
+}
+
+/// What the report holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// Title.
+    pub title: String,
+    /// `"run"` or `"study"` (and which).
+    pub kind: String,
+    /// Tables, in order.
+    pub tables: Vec<ReportTable>,
+    /// PNG figures (file names in the directory).
+    pub figures: Vec<String>,
+    /// Every file with its size (bytes).
+    pub files: Vec<(String, u64)>,
+}
+
+/// What was written.
+#[derive(Debug, Clone)]
+pub struct ReportFiles {
+    /// `report.md`.
+    pub markdown: PathBuf,
+    /// `report.html`.
+    pub html: PathBuf,
+    /// The report's content.
+    pub report: Report,
+}
+
+fn cell(v: &Value) -> String {
+    match v {
+        Value::Null => "-".into(),
+        Value::Bool(b) => b.to_string(),
+        Value::Number(n) => n.as_f64().map(super::fmt).unwrap_or_else(|| n.to_string()),
+        Value::String(s) => s.clone(),
+        Value::Array(a) if a.iter().all(|x| !x.is_object() && !x.is_array()) && a.len() <= 12 => {
+            a.iter().map(cell).collect::<Vec<_>>().join(", ")
+        }
+        Value::Array(a) => format!("[{} items]", a.len()),
+        Value::Object(o) => o
+            .iter()
+            .filter(|(_, v)| !v.is_object() && !v.is_array())
+            .map(|(k, v)| format!("{k}: {}", cell(v)))
+            .collect::<Vec<_>>()
+            .join("; "),
+    }
+}
+
+/// Flattens the scalar entries of a JSON object into `key | value` rows (one level of nested
+/// objects as `outer.inner`).
+fn key_values(title: &str, v: &Value) -> Option<ReportTable> {
+    let o = v.as_object()?;
+    let mut rows = Vec::new();
+    for (k, x) in o {
+        match x {
+            Value::Object(inner) => {
+                for (k2, y) in inner {
+                    if !y.is_array() || y.as_array().is_some_and(|a| a.len() <= 12) {
+                        rows.push(vec![format!("{k}.{k2}"), cell(y)]);
+                    }
+                }
+            }
+            Value::Array(a) if a.iter().any(|y| y.is_object()) => {}
+            _ => rows.push(vec![k.clone(), cell(x)]),
+        }
+    }
+    (!rows.is_empty()).then(|| ReportTable {
+        title: title.into(),
+        header: vec!["quantity".into(), "value".into()],
+        rows,
+    })
+}
+
+fn run_tables(m: &Value) -> Vec<ReportTable> {
+    let mut t = Vec::new();
+    let g = |k: &str| m.get(k).map(cell).unwrap_or_else(|| "-".into());
+    let steps = m
+        .get("variant_steps")
+        .and_then(Value::as_f64)
+        .unwrap_or(f64::NAN);
+    let secs = m
+        .get("integrate_seconds")
+        .and_then(Value::as_f64)
+        .unwrap_or(f64::NAN);
+    t.push(ReportTable {
+        title: "Run".into(),
+        header: vec!["quantity".into(), "value".into()],
+        rows: vec![
+            vec!["name".into(), g("name")],
+            vec!["sweep file".into(), g("spec_file")],
+            vec!["spec hash".into(), g("spec_hash")],
+            vec!["engine".into(), g("engine")],
+            vec!["variants".into(), g("variants")],
+            vec!["grid shape".into(), g("shape")],
+            vec!["variant-steps".into(), super::fmt(steps)],
+            vec!["integration [s]".into(), g("integrate_seconds")],
+            vec![
+                "variant-steps per second".into(),
+                super::fmt(steps / secs.max(1e-9)),
+            ],
+            vec!["total [s]".into(), g("total_seconds")],
+            vec![
+                "diverged variants".into(),
+                m.get("diverged_variants")
+                    .and_then(Value::as_array)
+                    .map(|a| a.len().to_string())
+                    .unwrap_or_else(|| "-".into()),
+            ],
+            vec!["started".into(), g("started")],
+        ],
+    });
+    if let Some(axes) = m.get("axes").and_then(Value::as_array) {
+        if !axes.is_empty() {
+            let rows = axes
+                .iter()
+                .map(|a| {
+                    let v = a.get("values").and_then(Value::as_array);
+                    vec![
+                        a.get("parameter").map(cell).unwrap_or_default(),
+                        v.map(|v| v.len().to_string()).unwrap_or_default(),
+                        v.and_then(|v| v.first()).map(cell).unwrap_or_default(),
+                        v.and_then(|v| v.last()).map(cell).unwrap_or_default(),
+                    ]
+                })
+                .collect();
+            t.push(ReportTable {
+                title: "Axes (the variant set is their cartesian product)".into(),
+                header: ["parameter", "values", "first", "last"]
+                    .map(String::from)
+                    .to_vec(),
+                rows,
+            });
+        }
+    }
+    if let Some(e) = m
+        .get("equilibrium_variant_0")
+        .and_then(|e| key_values("Static equilibrium of variant 0 (SI units)", e))
+    {
+        t.push(e);
+    }
+    if let Some(a) = m.get("analytic_comparison").filter(|a| !a.is_null()) {
+        let band = a.get("band_hz").map(cell).unwrap_or_default();
+        let method = a.get("method").map(cell).unwrap_or_default();
+        let rows = a
+            .get("responses")
+            .and_then(Value::as_array)
+            .map(|rs| {
+                rs.iter()
+                    .map(|r| {
+                        [
+                            "response",
+                            "worst_gain_error",
+                            "at_frequency",
+                            "worst_phase_error",
+                            "min_coherence",
+                            "points",
+                        ]
+                        .iter()
+                        .map(|k| r.get(*k).map(cell).unwrap_or_default())
+                        .collect()
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        t.push(ReportTable {
+            title: format!("Against the analytic FRF ({method}, {band} Hz)"),
+            header: [
+                "response",
+                "worst gain error [1]",
+                "at [Hz]",
+                "worst phase error [rad]",
+                "min coherence",
+                "points",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows,
+        });
+    }
+    if let Some(r) = m.get("responses").and_then(Value::as_array) {
+        t.push(ReportTable {
+            title: "Responses".into(),
+            header: ["name", "unit", "FRF unit"].map(String::from).to_vec(),
+            rows: r
+                .iter()
+                .map(|x| {
+                    ["name", "unit", "frf_unit"]
+                        .iter()
+                        .map(|k| x.get(*k).map(cell).unwrap_or_default())
+                        .collect()
+                })
+                .collect(),
+        });
+    }
+    t
+}
+
+/// Reads `dir/manifest.json` and the directory listing into a [`Report`].
+pub fn build(dir: &Path) -> Result<Report> {
+    let mpath = dir.join("manifest.json");
+    let text = std::fs::read_to_string(&mpath).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            Error::Other(format!(
+                "{}: not found; DIR must be a finished run or study directory",
+                mpath.display()
+            ))
+        } else {
+            Error::io(&mpath, e)
+        }
+    })?;
+    let m: Value = serde_json::from_str(&text)
+        .map_err(|e| Error::Other(format!("{}: not valid JSON: {e}", mpath.display())))?;
+    if m.get("status").and_then(Value::as_str) != Some("complete") {
+        return Err(Error::Other(format!(
+            "{}: the run or study did not complete (status is not \"complete\")",
+            mpath.display()
+        )));
+    }
+    let is_study = m.get("kind").and_then(Value::as_str) == Some("study");
+    let title = m
+        .get("name")
+        .and_then(Value::as_str)
+        .unwrap_or("frfsweep results")
+        .to_string();
+    let kind = if is_study {
+        format!(
+            "study `{}`",
+            m.get("study").and_then(Value::as_str).unwrap_or("?")
+        )
+    } else {
+        "run".to_string()
+    };
+    let mut tables = Vec::new();
+    if is_study {
+        if let Some(s) = m.get("summary").and_then(|s| key_values("Summary", s)) {
+            tables.push(s);
+        }
+        if let Some(ts) = m.get("tables").and_then(Value::as_array) {
+            for t in ts {
+                let strings = |v: Option<&Value>| -> Vec<String> {
+                    v.and_then(Value::as_array)
+                        .map(|a| a.iter().map(cell).collect())
+                        .unwrap_or_default()
+                };
+                tables.push(ReportTable {
+                    title: t.get("title").map(cell).unwrap_or_default(),
+                    header: strings(t.get("header")),
+                    rows: t
+                        .get("rows")
+                        .and_then(Value::as_array)
+                        .map(|rs| rs.iter().map(|r| strings(Some(r))).collect())
+                        .unwrap_or_default(),
+                });
+            }
+        }
+    } else {
+        tables = run_tables(&m);
+    }
+    let mut files = Vec::new();
+    let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    for e in rd {
+        let e = e.map_err(|e| Error::io(dir, e))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name == "report.md" || name == "report.html" || name.ends_with(".tmp") {
+            continue;
+        }
+        let meta = e.metadata().map_err(|er| Error::io(e.path(), er))?;
+        if meta.is_file() {
+            files.push((name, meta.len()));
+        }
+    }
+    files.sort();
+    let figures = files
+        .iter()
+        .filter(|(n, _)| n.ends_with(".png"))
+        .map(|(n, _)| n.clone())
+        .collect();
+    Ok(Report {
+        title,
+        kind,
+        tables,
+        figures,
+        files,
+    })
+}
+
+fn md_escape(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// URL-encodes a file name for a relative link (spaces and the like).
+fn href(name: &str) -> String {
+    name.bytes()
+        .map(|b| {
+            if b.is_ascii_alphanumeric() || b"-_.~".contains(&b) {
+                (b as char).to_string()
+            } else {
+                format!("%{b:02X}")
+            }
+        })
+        .collect()
+}
+
+fn size(n: u64) -> String {
+    if n >= 1 << 20 {
+        format!("{:.1} MiB", n as f64 / (1u64 << 20) as f64)
+    } else if n >= 1 << 10 {
+        format!("{:.1} KiB", n as f64 / 1024.0)
+    } else {
+        format!("{n} B")
+    }
+}
+
+/// The Markdown text.
+pub fn markdown(r: &Report, dir: &Path) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# {}\n", md_escape(&r.title));
+    let _ = writeln!(
+        s,
+        "frfsweep {} of `{}`, report written by `frfsweep report`.\n",
+        r.kind,
+        dir.display()
+    );
+    for t in &r.tables {
+        let _ = writeln!(s, "## {}\n", md_escape(&t.title));
+        if t.header.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "| {} |",
+            t.header
+                .iter()
+                .map(|h| md_escape(h))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+        let _ = writeln!(s, "|{}|", vec!["---"; t.header.len()].join("|"));
+        for row in &t.rows {
+            let _ = writeln!(
+                s,
+                "| {} |",
+                row.iter()
+                    .map(|c| md_escape(c))
+                    .collect::<Vec<_>>()
+                    .join(" | ")
+            );
+        }
+        s.push('\n');
+    }
+    if !r.figures.is_empty() {
+        let _ = writeln!(s, "## Figures\n");
+        for f in &r.figures {
+            let _ = writeln!(
+                s,
+                "### {}\n\n![{}]({})\n",
+                md_escape(f),
+                md_escape(f),
+                href(f)
+            );
+        }
+    }
+    let _ = writeln!(s, "## Files\n\n| file | size |\n|---|---|");
+    for (n, b) in &r.files {
+        let _ = writeln!(s, "| [{}]({}) | {} |", md_escape(n), href(n), size(*b));
+    }
+    s
+}
+
+/// The HTML page.
+pub fn html(r: &Report, dir: &Path) -> String {
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>\n\
+body {{ font-family: sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }}\n\
+table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.92em; }}\n\
+th, td {{ border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; }}\n\
+th {{ background: #eee; }}\n\
+tr:nth-child(even) td {{ background: #f8f8f8; }}\n\
+figure {{ margin: 1em 0 2em; }} img {{ max-width: 100%; border: 1px solid #ddd; }}\n\
+figcaption {{ color: #555; font-size: 0.9em; }}\n\
+</style>\n</head>\n<body>\n<h1>{}</h1>\n<p>frfsweep {} of <code>{}</code>, report written by <code>frfsweep report</code>.</p>\n",
+        html_escape(&r.title),
+        html_escape(&r.title),
+        html_escape(&r.kind.replace('`', "")),
+        html_escape(&dir.display().to_string())
+    );
+    for t in &r.tables {
+        let _ = writeln!(s, "<h2>{}</h2>\n<table>\n<tr>", html_escape(&t.title));
+        for h in &t.header {
+            let _ = write!(s, "<th>{}</th>", html_escape(h));
+        }
+        s.push_str("</tr>\n");
+        for row in &t.rows {
+            s.push_str("<tr>");
+            for c in row {
+                let _ = write!(s, "<td>{}</td>", html_escape(c));
+            }
+            s.push_str("</tr>\n");
+        }
+        s.push_str("</table>\n");
+    }
+    if !r.figures.is_empty() {
+        s.push_str("<h2>Figures</h2>\n");
+        for f in &r.figures {
+            let _ = writeln!(
+                s,
+                "<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
+                href(f),
+                html_escape(f),
+                html_escape(f)
+            );
+        }
+    }
+    s.push_str("<h2>Files</h2>\n<table>\n<tr><th>file</th><th>size</th></tr>\n");
+    for (n, b) in &r.files {
+        let _ = writeln!(
+            s,
+            "<tr><td><a href=\"{}\">{}</a></td><td>{}</td></tr>",
+            href(n),
+            html_escape(n),
+            size(*b)
+        );
+    }
+    s.push_str("</table>\n</body>\n</html>\n");
+    s
+}
+
+/// Writes `report.md` and `report.html` into `dir`.
+pub fn run(dir: &Path) -> Result<ReportFiles> {
+    let r = build(dir)?;
+    let md = dir.join("report.md");
+    let ht = dir.join("report.html");
+    write_string(&md, &markdown(&r, dir))?;
+    write_string(&ht, &html(&r, dir))?;
+    Ok(ReportFiles {
+        markdown: md,
+        html: ht,
+        report: r,
+    })
+}

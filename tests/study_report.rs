@@ -1,0 +1,156 @@
+//! `frfsweep report` on a run and on a study directory, and the study subcommands' flags as
+//! the binary will parse them (`StudyCommand` flattened into a command enum).
+
+use clap::Parser;
+use frfsweep::study::cli::{dispatch, StudyCommand};
+use frfsweep::study::report;
+use frfsweep::sweep::SweepFile;
+
+#[derive(Parser)]
+struct Cli {
+    #[command(subcommand)]
+    command: StudyCommand,
+}
+
+fn parse(args: &[&str]) -> Result<StudyCommand, clap::Error> {
+    let mut v = vec!["frfsweep"];
+    v.extend(args);
+    Cli::try_parse_from(v).map(|c| c.command)
+}
+
+fn short_linear(dir: &std::path::Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string("sweeps/paper-linear-validation.toml")
+        .unwrap()
+        .replace("time_scale = 1.0", "time_scale = 0.05")
+        .replace("tail = 20.0", "tail = 2.0")
+        .replace("resolution = 0.025", "resolution = 0.2")
+        .replace("dt = 0.00025", "dt = 0.001");
+    let p = dir.join("short.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn report_of_a_run_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = SweepFile::load(&short_linear(dir.path())).unwrap();
+    let run_dir = dir.path().join("run");
+    frfsweep::run::run(
+        &file,
+        &frfsweep::run::RunOptions {
+            out: Some(run_dir.clone()),
+            quiet: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let r = report::run(&run_dir).unwrap();
+    assert_eq!(r.report.kind, "run");
+    let titles: Vec<&str> = r.report.tables.iter().map(|t| t.title.as_str()).collect();
+    assert!(titles.contains(&"Run"), "{titles:?}");
+    assert!(
+        titles
+            .iter()
+            .any(|t| t.starts_with("Against the analytic FRF")),
+        "{titles:?}"
+    );
+    let md = std::fs::read_to_string(&r.markdown).unwrap();
+    let html = std::fs::read_to_string(&r.html).unwrap();
+    assert!(!r.report.figures.is_empty());
+    for f in &r.report.figures {
+        assert!(f.ends_with(".png"));
+        assert!(md.contains(&format!("]({f})")), "{f} not in report.md");
+        assert!(
+            html.contains(&format!("<img src=\"{f}\"")),
+            "{f} not in report.html"
+        );
+    }
+    assert!(md.contains("| sprung_displacement |"));
+    assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
+    assert!(!html.contains("<script") && !html.contains("http"));
+    // The report does not list itself.
+    let again = report::run(&run_dir).unwrap();
+    assert!(again
+        .report
+        .files
+        .iter()
+        .all(|(n, _)| !n.starts_with("report.")));
+}
+
+#[test]
+fn study_commands_run_from_their_flags_and_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = short_linear(dir.path());
+    let out = dir.path().join("fit");
+    let f = file.to_str().unwrap();
+    let o = out.to_str().unwrap();
+    let cmd = parse(&[
+        "fit",
+        "linear",
+        f,
+        "--out",
+        o,
+        "--coarse",
+        "1200,2000,200",
+        "--formats",
+        "png",
+    ])
+    .unwrap();
+    dispatch(cmd).unwrap();
+    let fit: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    // The file's damper is linear, 1500 N s/m.
+    for b in fit["fits"].as_array().unwrap() {
+        assert_eq!(b["coefficient_n_s_per_m"].as_f64().unwrap(), 1500.0, "{b}");
+    }
+    assert!(out.join("fig11_tire_force.png").exists());
+    assert!(!out.join("fig11_tire_force.svg").exists());
+    dispatch(parse(&["report", o]).unwrap()).unwrap();
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("Best linear damping coefficient per band"),
+        "{md}"
+    );
+    assert!(md.contains("![fig11_tire_force.png](fig11_tire_force.png)"));
+    assert!(
+        md.contains("| whole band | 0.5 - 25 | 1600 | 1500 | 0 |"),
+        "{md}"
+    );
+}
+
+#[test]
+fn flags_are_checked_with_messages_that_name_them() {
+    assert!(parse(&["fit", "linear", "--coarse", "1000,3000,200"]).is_ok());
+    assert!(parse(&[
+        "fit",
+        "bilinear",
+        "--objective",
+        "sprung",
+        "--knee-range",
+        "0.1,0.3"
+    ])
+    .is_ok());
+    assert!(parse(&["fit", "bilinear", "--objective", "nowhere"]).is_err());
+    assert!(parse(&["optimize", "--class", "C", "--class", "D", "--speed", "20"]).is_ok());
+    assert!(parse(&["eusama", "--run-down", "--amplitude", "0.003"]).is_ok());
+    assert!(parse(&["report"]).is_err());
+    let err = |args: &[&str]| dispatch(parse(args).unwrap()).unwrap_err().to_string();
+    let e = err(&["fit", "linear", "--coarse", "1000,3000"]);
+    assert!(e.contains("--coarse"), "{e}");
+    let e = err(&["fit", "linear", "--set", "novalue"]);
+    assert!(e.contains("--set"), "{e}");
+    let e = err(&["fit", "linear", "--set", "vehicle.sprung_mass=-3"]);
+    assert!(e.contains("vehicle.sprung_mass"), "{e}");
+    let e = err(&["fit", "linear", "--input", "x.csv"]);
+    assert!(e.contains("--input-column"), "{e}");
+    let e = err(&["fit", "linear", "--formats", "gif"]);
+    assert!(e.contains("--formats"), "{e}");
+    let e = err(&["ablate", "--bilinear", "1,2,3,4"]);
+    assert!(e.contains("--bilinear"), "{e}");
+    let e = err(&["optimize", "--amplitude", "0.01"]);
+    assert!(e.contains("--amplitude"), "{e}");
+    let e = err(&["eusama", "sweeps/iso8608-road.toml"]);
+    assert!(e.contains("excitation.kind"), "{e}");
+    let e = err(&["report", "/nonexistent/dir"]);
+    assert!(e.contains("manifest.json"), "{e}");
+}
