@@ -73,7 +73,7 @@ fn linear_fit_recovers_the_coefficient_of_a_linear_reference_in_every_band() {
     .unwrap();
     // Undamped 2-DOF: det([k - M w², -k], [-k, k + kt - m w²]) = 0, i.e.
     // M m w⁴ - (M (k + kt) + m k) w² + k kt = 0.
-    let (mm, m, k, kt) = (300.0, 40.0, 25000.0, 200000.0);
+    let (mm, m, k, kt): (f64, f64, f64, f64) = (300.0, 40.0, 25000.0, 200000.0);
     let (a, b, c) = (mm * m, -(mm * (k + kt) + m * k), k * kt);
     let disc: f64 = (b * b - 4.0 * a * c).sqrt();
     let tau = std::f64::consts::TAU;

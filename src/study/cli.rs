@@ -16,9 +16,7 @@ use crate::sweep::SweepFile;
 use clap::{Args, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
-/// The paper's studies.
-// Parsed once per process: the size of the biggest variant does not matter.
-#[allow(clippy::large_enum_variant)]
+/// The paper's studies (arguments boxed: the enum stays small inside the binary's own).
 #[derive(Debug, Clone, Subcommand)]
 pub enum StudyCommand {
     /// Fit a linear or bilinear damper to the FRFs of the nonlinear model (or of measured
@@ -30,26 +28,25 @@ pub enum StudyCommand {
     },
     /// Switch the damper's friction and hysteresis off one at a time and compare the FRFs with
     /// the best bilinear damper: paper Fig. 14.
-    Ablate(AblateArgs),
+    Ablate(Box<AblateArgs>),
     /// The EUSAMA test (3 mm plate, 0-25 Hz) on every variant of a sweep file: minimum wheel
     /// load, EU index, rating, and the estimate from the tire-force FRF.
-    Eusama(EusamaArgs),
+    Eusama(Box<EusamaArgs>),
     /// Comfort (ISO 2631-1 Wk), road holding and rattle space over a damper grid and a set of
     /// roads; the Pareto front.
-    Optimize(OptimizeArgs),
+    Optimize(Box<OptimizeArgs>),
     /// Write report.md and report.html of a run or study directory.
     Report(ReportArgs),
 }
 
 /// `fit linear` / `fit bilinear`.
-#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Subcommand)]
 pub enum FitCommand {
     /// Linear damping coefficient per band: coarse grid, then fine grid (Fig. 11).
-    Linear(FitLinearArgs),
+    Linear(Box<FitLinearArgs>),
     /// Symmetric bilinear damper (c_low, c_high, optionally the knee) by grid refinement, and
     /// the static least-squares fit to the damper table (Fig. 13).
-    Bilinear(FitBilinearArgs),
+    Bilinear(Box<FitBilinearArgs>),
 }
 
 /// Flags every study shares.

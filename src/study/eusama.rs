@@ -577,7 +577,7 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
     }
     let eu: Vec<f64> = results.iter().map(|r| r.eu_percent).collect();
     let increasing = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
-    if file.axes.len() == 2 && file.axes.iter().all(|a| increasing(&a.values)) {
+    if file.is_grid() && file.axes.len() == 2 && file.axes.iter().all(|a| increasing(&a.values)) {
         let (a0, a1) = (&file.axes[0], &file.axes[1]);
         // Variant index i0 * n1 + i1 is the heat map's row-major z[iy * nx + ix].
         let zt = eu.clone();
@@ -599,7 +599,7 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
             )
         })?;
     }
-    if !file.axes.is_empty() {
+    if !file.axes.is_empty() && file.is_grid() {
         let a0 = &file.axes[file.axes.len() - 1];
         let groups = file.len() / a0.values.len();
         let series: Vec<XySeries> = (0..groups.min(8))

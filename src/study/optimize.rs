@@ -780,7 +780,7 @@ fn write(
     }
     // Maps over a two-axis damper grid (first condition).
     let inc = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
-    if f.axes.len() == 2 && f.axes.iter().all(|a| inc(&a.values)) {
+    if f.is_grid() && f.axes.len() == 2 && f.axes.iter().all(|a| inc(&a.values)) {
         let (a0, a1) = (&f.axes[0], &f.axes[1]);
         type Map<'a> = (&'a str, &'a str, Box<dyn Fn(&Metrics) -> f64 + 'a>);
         let maps: [Map; 3] = [
