@@ -93,6 +93,10 @@ fn eusama_of_a_linear_wheel_matches_its_analytic_tire_force_frf() {
         let w = 340.0 * 9.80665;
         assert!((r.static_load - w).abs() < 1e-6);
         let eu_analytic = 100.0 * eusama::eu_from_frf(peak, 0.003, w);
+        eprintln!(
+            "c {ci}: EU {:.2} % (history), {:.2} % (H1), {eu_analytic:.2} % (analytic, peak {peak:.0} N/m at {f_peak} Hz)",
+            r.eu_percent, r.eu_frf_percent
+        );
         // A 0.4 Hz/s sweep and a Welch estimate: within 2 percentage points of the exact FRF.
         assert!(
             (r.eu_percent - eu_analytic).abs() < 2.0,
@@ -117,6 +121,28 @@ fn eusama_of_a_linear_wheel_matches_its_analytic_tire_force_frf() {
     }
     // More damping, more adhesion at wheel hop.
     assert!(res[0].eu_percent < res[1].eu_percent && res[1].eu_percent < res[2].eu_percent);
+}
+
+#[test]
+fn eusama_run_down_skips_the_start_up_and_agrees_with_the_sweep_up() {
+    let up = eusama::prepare(&linear_eusama(&[1500.0]), None, None).unwrap();
+    let down = eusama::prepare(&linear_eusama(&[1500.0]), Some(true), None).unwrap();
+    assert_eq!(down.spec.excitation.run_down, Some(true));
+    assert_eq!(
+        down.spec.excitation.measure_start,
+        Some(eusama::RUN_DOWN_SETTLE)
+    );
+    assert_eq!(up.spec.excitation.measure_start, None);
+    let (u, _) = eusama::evaluate(&up, 1, 0.25, &[]).unwrap();
+    let (d, _) = eusama::evaluate(&down, 1, 0.25, &[]).unwrap();
+    assert!(
+        (u[0].eu_percent - d[0].eu_percent).abs() < 1.0,
+        "up {} %, down {} %",
+        u[0].eu_percent,
+        d[0].eu_percent
+    );
+    // Down from 25 Hz: the minimum's time maps back to a frequency below 24 Hz.
+    assert!(d[0].t_min >= eusama::RUN_DOWN_SETTLE && d[0].f_min < 24.0);
 }
 
 #[test]
@@ -313,14 +339,19 @@ record = [0]
     let s = v.spectra.as_ref().unwrap();
     let (fr, g) = optimize::response_psd(s, 0, &road);
     let freq_domain = iso2631::weighted_rms_from_psd(&fr, &g, iso2631::wk_gain);
+    eprintln!(
+        "a_w {freq_domain:.4} m/s^2 (PSD) vs {time_domain:.4} m/s^2 (IIR); RMS {:.4} (PSD) vs {:.4} (stats)",
+        iso2631::weighted_rms_from_psd(&fr, &g, |_| 1.0),
+        v.rms[0]
+    );
     assert!(
-        (freq_domain / time_domain - 1.0).abs() < 0.03,
+        (freq_domain / time_domain - 1.0).abs() < 0.01,
         "a_w: {freq_domain} from the PSD, {time_domain} from the filter"
     );
     // Unweighted, the PSD integral is the variance the statistics observer saw.
     let plain = iso2631::weighted_rms_from_psd(&fr, &g, |_| 1.0);
     assert!(
-        (plain / v.rms[0] - 1.0).abs() < 0.03,
+        (plain / v.rms[0] - 1.0).abs() < 0.01,
         "{plain} vs {}",
         v.rms[0]
     );

@@ -32,6 +32,12 @@
 //! 20-40 % acceptable (weak), < 20 % poor. (We could not consult EUSAMA's own document; test
 //! stand makers often split "good" further at 60 % "excellent".)
 //!
+//! # Run-down
+//!
+//! With `run_down` the plate starts at 25 Hz from rest; a stand is at 25 Hz in steady state
+//! when its motor is switched off, so the first [`RUN_DOWN_SETTLE`] s (25 → 24 Hz) are not
+//! measured unless the file sets `excitation.measure_start`.
+//!
 //! # Memory
 //!
 //! The minimum and its time need the history of each variant; variants run in chunks of
@@ -50,6 +56,9 @@ use crate::sweep::SweepFile;
 use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
+
+/// Start-up skipped in a run-down test when the file sets no `excitation.measure_start` (s).
+pub const RUN_DOWN_SETTLE: f64 = 1.0;
 
 /// EUSAMA rating band.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -169,6 +178,7 @@ pub fn prepare(
             "the EUSAMA study needs kind = \"eusama\" (3 mm plate swept 0-25 Hz)",
         ));
     }
+    let down = run_down.or(file.spec.excitation.run_down).unwrap_or(false);
     super::derive(file, &file.source.name.clone(), |t| {
         if let Some(toml::Value::Table(e)) = t.get_mut("excitation") {
             if let Some(r) = run_down {
@@ -176,6 +186,11 @@ pub fn prepare(
             }
             if let Some(a) = amplitude {
                 e.insert("amplitude".into(), toml::Value::Float(a));
+            }
+            // A stand runs at 25 Hz before its motor is switched off; ours starts there from
+            // rest, so the first second (25 -> 24 Hz) is start-up and is not measured.
+            if down && !e.contains_key("measure_start") {
+                e.insert("measure_start".into(), toml::Value::Float(RUN_DOWN_SETTLE));
             }
         }
         t.remove("spectral");

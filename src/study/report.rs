@@ -158,7 +158,11 @@ fn run_tables(m: &Value) -> Vec<ReportTable> {
         t.push(e);
     }
     if let Some(a) = m.get("analytic_comparison").filter(|a| !a.is_null()) {
-        let band = a.get("band_hz").map(cell).unwrap_or_default();
+        let band = a
+            .get("band_hz")
+            .and_then(Value::as_array)
+            .map(|b| b.iter().map(cell).collect::<Vec<_>>().join("-"))
+            .unwrap_or_default();
         let method = a.get("method").map(cell).unwrap_or_default();
         let rows = a
             .get("responses")
