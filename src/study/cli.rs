@@ -196,7 +196,7 @@ pub struct AblateArgs {
     pub common: CommonArgs,
     #[command(flatten)]
     pub reference: ReferenceArgs,
-    /// The bilinear damper to compare, C_LOW,C_HIGH[,KNEE] (N s/m, N s/m, m/s); without it the
+    /// The bilinear damper to compare, `C_LOW,C_HIGH[,KNEE]` (N s/m, N s/m, m/s); without it the
     /// bilinear fit runs first.
     #[arg(long, value_delimiter = ',')]
     pub bilinear: Option<Vec<f64>>,
