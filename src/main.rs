@@ -45,6 +45,8 @@ enum Command {
     },
     /// List the GPU adapters wgpu finds (honours WGPU_BACKEND).
     Devices,
+    #[command(flatten)]
+    Study(frfsweep::study::cli::StudyCommand),
     /// Validate a sweep file and print what a run would take, without running it.
     Check {
         /// Sweep file (TOML); the embedded default when omitted.
@@ -314,6 +316,7 @@ fn real_main() -> Result<()> {
             );
         }
         Command::Default => print!("{}", frfsweep::sweep::DEFAULT_SWEEP),
+        Command::Study(c) => frfsweep::study::cli::dispatch(c)?,
         Command::Devices => {
             let all = frfsweep::gpu::list_adapters();
             if all.is_empty() {
