@@ -37,3 +37,20 @@ pub fn format_number(v: f64) -> String {
         format!("{v:?}")
     }
 }
+
+/// Formats a number for tables: 4 significant digits, no trailing zeros.
+pub fn short_number(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e6) {
+        return format!("{v:.3e}");
+    }
+    let digits = (4 - (v.abs().max(1e-300).log10().floor() as i32) - 1).clamp(0, 6) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}

@@ -14,32 +14,11 @@ use std::path::Path;
 const MAX_OVERLAY: usize = 8;
 
 fn label(file: &SweepFile, i: usize) -> String {
-    if file.axes.is_empty() {
-        return "simulated".into();
-    }
-    file.axes
-        .iter()
-        .zip(file.parameters(i))
-        .map(|(a, v)| {
-            format!(
-                "{} = {}",
-                a.parameter.rsplit('.').next().unwrap_or(""),
-                fmt_value(v)
-            )
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
+    file.label(i, "simulated")
 }
 
 fn fmt_value(v: f64) -> String {
-    if v != 0.0 && (v.abs() < 1e-2 || v.abs() >= 1e4) {
-        format!("{v:.3e}")
-    } else {
-        format!("{:.4}", v)
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string()
-    }
+    crate::output::table::short_number(v)
 }
 
 /// Evenly spread indices, at most `n` of `0..len`.

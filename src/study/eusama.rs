@@ -495,24 +495,7 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
     d.table(t);
     // Figures: wheel load over plate frequency (the paper's Fig. 6), the tire-force FRFs, EU
     // over the axes.
-    let label = |i: usize| -> String {
-        if file.axes.is_empty() {
-            "vehicle".into()
-        } else {
-            file.axes
-                .iter()
-                .zip(file.parameters(i))
-                .map(|(a, v)| {
-                    format!(
-                        "{} = {}",
-                        a.parameter.rsplit('.').next().unwrap_or(""),
-                        fmt(v)
-                    )
-                })
-                .collect::<Vec<_>>()
-                .join(", ")
-        }
-    };
+    let label = |i: usize| file.label(i, "vehicle");
     if !traces.is_empty() {
         // Fig. 6 in kind: one variant's wheel load over the plate frequency.
         let t = &traces[traces.len() / 2];

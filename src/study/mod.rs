@@ -78,21 +78,7 @@ pub fn parse_set(s: &str) -> Result<(String, toml::Value)> {
 /// as a float where the file holds a float (and vice versa for whole floats), so that typed
 /// keys keep their type.
 pub fn set_value(t: &mut toml::Table, path: &str, value: toml::Value) -> Result<()> {
-    let mut parts: Vec<&str> = path.split('.').collect();
-    let last = parts
-        .pop()
-        .filter(|s| !s.is_empty())
-        .ok_or_else(|| Error::Other(format!("\"{path}\": empty key")))?;
-    let mut cur = t;
-    for p in parts {
-        let entry = cur
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        cur = match entry {
-            toml::Value::Table(t) => t,
-            _ => return Err(Error::Other(format!("\"{path}\": `{p}` is not a table"))),
-        };
-    }
+    let (cur, last) = crate::sweep::parent_table(t, path).map_err(Error::Other)?;
     let value = match (cur.get(last), value) {
         (Some(toml::Value::Float(_)), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
         (Some(toml::Value::Integer(_)), toml::Value::Float(f)) if f.fract() == 0.0 => {
@@ -106,15 +92,7 @@ pub fn set_value(t: &mut toml::Table, path: &str, value: toml::Value) -> Result<
 }
 
 fn is_integer_key(k: &str) -> bool {
-    [
-        "harmonics",
-        "seed",
-        "road_harmonics",
-        "bins",
-        "segment_length",
-        "nfft",
-    ]
-    .contains(&k)
+    crate::sweep::INTEGER_KEYS.contains(&k)
 }
 
 /// A new sweep file from `base`'s table changed by `edit`, checked like any file; `name` is
@@ -206,19 +184,4 @@ pub(crate) fn since(t0: std::time::Instant) -> f64 {
     t0.elapsed().as_secs_f64()
 }
 
-/// Formats a number for tables: 4 significant digits, no trailing zeros.
-pub fn fmt(v: f64) -> String {
-    if !v.is_finite() {
-        return format!("{v}");
-    }
-    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e6) {
-        return format!("{v:.3e}");
-    }
-    let digits = (4 - (v.abs().max(1e-300).log10().floor() as i32) - 1).clamp(0, 6) as usize;
-    let s = format!("{v:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
+pub use crate::output::table::short_number as fmt;

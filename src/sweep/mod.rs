@@ -106,6 +106,26 @@ impl SweepFile {
         self.len() == 0
     }
 
+    /// A short label of variant `index`: its axis values (`amplitude = 0.01, frequency = 2`),
+    /// or `single` when the file has no axes.
+    pub fn label(&self, index: usize, single: &str) -> String {
+        if self.axes.is_empty() {
+            return single.to_string();
+        }
+        self.axes
+            .iter()
+            .zip(self.parameters(index))
+            .map(|(a, v)| {
+                format!(
+                    "{} = {}",
+                    a.parameter.rsplit('.').next().unwrap_or(""),
+                    crate::output::table::short_number(v)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
     /// True when every axis has its own dimension (no sampled axes): the results form a grid.
     pub fn is_grid(&self) -> bool {
         self.axes.iter().all(|a| a.kind == "grid")
@@ -214,13 +234,25 @@ impl SweepFile {
 }
 
 /// Keys whose values are whole numbers in the format.
-const INTEGER_KEYS: [&str; 4] = ["harmonics", "seed", "road_harmonics", "bins"];
+pub const INTEGER_KEYS: [&str; 6] = [
+    "harmonics",
+    "seed",
+    "road_harmonics",
+    "bins",
+    "segment_length",
+    "nfft",
+];
 
-/// Sets the dotted key `path` of `t` to `v` (an integer where the file has an integer there and
-/// `v` is whole), creating missing tables.
-pub fn set_dotted(t: &mut toml::Table, path: &str, v: f64) -> std::result::Result<(), String> {
+/// The table that holds the last key of the dotted `path`, created where missing, and that key.
+pub fn parent_table<'t, 'p>(
+    t: &'t mut toml::Table,
+    path: &'p str,
+) -> std::result::Result<(&'t mut toml::Table, &'p str), String> {
     let mut parts: Vec<&str> = path.split('.').collect();
-    let last = parts.pop().ok_or("empty parameter name")?;
+    let last = parts
+        .pop()
+        .filter(|s| !s.is_empty())
+        .ok_or_else(|| format!("\"{path}\": empty key"))?;
     let mut cur = t;
     for p in parts {
         let entry = cur
@@ -231,6 +263,13 @@ pub fn set_dotted(t: &mut toml::Table, path: &str, v: f64) -> std::result::Resul
             _ => return Err(format!("\"{path}\": `{p}` is not a table")),
         };
     }
+    Ok((cur, last))
+}
+
+/// Sets the dotted key `path` of `t` to `v` (an integer where the file has an integer there and
+/// `v` is whole), creating missing tables.
+pub fn set_dotted(t: &mut toml::Table, path: &str, v: f64) -> std::result::Result<(), String> {
+    let (cur, last) = parent_table(t, path)?;
     let new = match cur.get(last) {
         Some(toml::Value::Integer(_)) if v.fract() == 0.0 => toml::Value::Integer(v as i64),
         None if v.fract() == 0.0 && INTEGER_KEYS.contains(&last) => toml::Value::Integer(v as i64),
