@@ -191,7 +191,6 @@ struct Forces {
 
 var<private> P: Params;
 var<private> V: u32;
-var<private> seg_state: array<Phase, 4>;
 var<private> n_samples: u32;
 var<private> n_lifted: u32;
 var<private> n_bump: u32;
@@ -340,45 +339,46 @@ fn healthy(y: Y) -> bool {
 
 // ---- road ----
 
-// Moves every active segment's phase from half step j to j + 1.
-fn advance_segments(j: u32) {
-    for (var i = 0u; i < P.segment_count; i++) {
-        let sg = segments[P.segment_first + i];
-        if j >= sg.j_start {
-            seg_state[i] = phase_step(seg_state[i], sg.dd2, sg.dd1, sg.dd0);
-        }
+// Moves one segment's phase from half step j to j + 1 when the segment has started.
+fn seg_advance(j: u32, sg: Segment, ph: Phase) -> Phase {
+    if j >= sg.j_start {
+        return phase_step(ph, sg.dd2, sg.dd1, sg.dd0);
     }
+    return ph;
 }
 
-// Road displacement z_r (m) and velocity ż_r (m/s) at half step j:
-// Σ A w(τ) sin φ and Σ A (w' sin φ + w 2π f(τ) cos φ) over active segments, f(τ) = f_0 + r τ,
-// plus Σ A_i sin θ_i, Σ A_i ω_i cos θ_i over random-road harmonics.
-fn road_at(j: u32) -> vec2<f32> {
-    var z = 0.0;
-    var v = 0.0;
-    for (var i = 0u; i < P.segment_count; i++) {
-        let sg = segments[P.segment_first + i];
-        if j >= sg.j_start && j <= sg.j_end {
-            let sc = sincos_turns(seg_state[i].hi);
-            let tau = f32(j - sg.j_start) * P.half_h + sg.tau_start;
-            var w = 1.0;
-            var dw = 0.0;
-            if sg.taper > 0.0 {
-                // distance to the nearer end (s), each from its own end so that it stays exact
-                let to_end = f32(sg.j_end - j) * P.half_h + sg.tau_end;
-                let rising = tau < sg.taper;
-                if rising || to_end < sg.taper {
-                    let edge = select(to_end, tau, rising);
-                    let tc = sincos_turns(u32(max(edge, 0.0) * sg.taper_turns));
-                    w = 0.5 * (1.0 - tc.y);
-                    dw = select(-sg.taper_slope, sg.taper_slope, rising) * tc.x;
-                }
+// Adds one segment's road displacement and velocity at half step j to zv = (z_r, ż_r):
+// A w(τ) sin φ and A (w' sin φ + w 2π f(τ) cos φ) while the segment is active, f(τ) = f_0 + r τ.
+fn seg_road(j: u32, sg: Segment, ph: Phase, zv: vec2<f32>) -> vec2<f32> {
+    var z = zv.x;
+    var v = zv.y;
+    if j >= sg.j_start && j <= sg.j_end {
+        let sc = sincos_turns(ph.hi);
+        let tau = f32(j - sg.j_start) * P.half_h + sg.tau_start;
+        var w = 1.0;
+        var dw = 0.0;
+        if sg.taper > 0.0 {
+            // distance to the nearer end (s), each from its own end so that it stays exact
+            let to_end = f32(sg.j_end - j) * P.half_h + sg.tau_end;
+            let rising = tau < sg.taper;
+            if rising || to_end < sg.taper {
+                let edge = select(to_end, tau, rising);
+                let tc = sincos_turns(u32(max(edge, 0.0) * sg.taper_turns));
+                w = 0.5 * (1.0 - tc.y);
+                dw = select(-sg.taper_slope, sg.taper_slope, rising) * tc.x;
             }
-            let f = sg.start_frequency + sg.rate * tau;
-            z = z + sg.amplitude * w * sc.x;
-            v = v + sg.amplitude * (dw * sc.x + w * (TAU * f) * sc.y);
         }
+        let f = sg.start_frequency + sg.rate * tau;
+        z = z + sg.amplitude * w * sc.x;
+        v = v + sg.amplitude * (dw * sc.x + w * (TAU * f) * sc.y);
     }
+    return vec2<f32>(z, v);
+}
+
+// Adds the random-road harmonics Σ A_i sin θ_i, Σ A_i ω_i cos θ_i at half step j to zv.
+fn harmonics_road(j: u32, zv: vec2<f32>) -> vec2<f32> {
+    var z = zv.x;
+    var v = zv.y;
     for (var i = 0u; i < P.harmonic_count; i++) {
         let hm = road_harmonics[P.harmonic_first + i];
         let sc = sincos_turns(phase_at(j, hm.inc_hi, hm.inc_lo, hm.phase_hi, hm.phase_lo));
@@ -453,6 +453,34 @@ fn observe(n: u32, y: Y, road: vec2<f32>) {
     }
 }
 
+// Segment i of this variant (a zero segment beyond its count: never evaluated).
+fn load_segment(i: u32) -> Segment {
+    var sg: Segment;
+    if i < P.segment_count {
+        sg = segments[P.segment_first + i];
+    }
+    return sg;
+}
+
+// Phase of segment i at the start of the chunk: from the segment on the first chunk, else from
+// the saved state.
+fn load_phase(i: u32, sg: Segment, st: State) -> Phase {
+    if chunk.first != 0u {
+        return Phase(sg.phase_hi, sg.phase_lo, sg.d2, sg.d1, sg.d0);
+    }
+    let o = i * SEG_WORDS;
+    return Phase(st.seg[o], st.seg[o + 1u], st.seg[o + 2u], st.seg[o + 3u], st.seg[o + 4u]);
+}
+
+fn save_phase(st: ptr<function, State>, i: u32, ph: Phase) {
+    let o = i * SEG_WORDS;
+    (*st).seg[o] = ph.hi;
+    (*st).seg[o + 1u] = ph.lo;
+    (*st).seg[o + 2u] = ph.d2;
+    (*st).seg[o + 3u] = ph.d1;
+    (*st).seg[o + 4u] = ph.d0;
+}
+
 // ---- kernel ----
 
 @compute @workgroup_size(64)
@@ -474,15 +502,16 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
         st.steps_done = 0u;
         st.status = 0u;
     }
-    for (var i = 0u; i < P.segment_count; i++) {
-        if chunk.first != 0u {
-            let sg = segments[P.segment_first + i];
-            seg_state[i] = Phase(sg.phase_hi, sg.phase_lo, sg.d2, sg.d1, sg.d0);
-        } else {
-            let o = i * SEG_WORDS;
-            seg_state[i] = Phase(st.seg[o], st.seg[o + 1u], st.seg[o + 2u], st.seg[o + 3u], st.seg[o + 4u]);
-        }
-    }
+    // up to MAX_SEGMENTS segments, each in its own variables (no indexed array in the loop)
+    let nseg = P.segment_count;
+    let g0 = load_segment(0u);
+    let g1 = load_segment(1u);
+    let g2 = load_segment(2u);
+    let g3 = load_segment(3u);
+    var h0 = load_phase(0u, g0, st);
+    var h1 = load_phase(1u, g1, st);
+    var h2 = load_phase(2u, g2, st);
+    var h3 = load_phase(3u, g3, st);
     n_samples = 0u;
     n_lifted = 0u;
     n_bump = 0u;
@@ -498,7 +527,12 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     var y = Y(st.zs, st.vs, st.zu, st.vu, st.fh, st.u);
     var road = vec2<f32>(st.road_z, st.road_v);
     if chunk.first != 0u {
-        road = road_at(0u);
+        var zv = vec2<f32>(0.0, 0.0);
+        if nseg > 0u { zv = seg_road(0u, g0, h0, zv); }
+        if nseg > 1u { zv = seg_road(0u, g1, h1, zv); }
+        if nseg > 2u { zv = seg_road(0u, g2, h2, zv); }
+        if nseg > 3u { zv = seg_road(0u, g3, h3, zv); }
+        road = harmonics_road(0u, zv);
         if P.sample_start == 0u {
             observe(0u, y, road);
         }
@@ -511,10 +545,26 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
             break;
         }
         let j = 2u * n;
-        advance_segments(j);
-        let r1 = road_at(j + 1u);
-        advance_segments(j + 1u);
-        let r2 = road_at(j + 2u);
+        if nseg > 0u { h0 = seg_advance(j, g0, h0); }
+        if nseg > 1u { h1 = seg_advance(j, g1, h1); }
+        if nseg > 2u { h2 = seg_advance(j, g2, h2); }
+        if nseg > 3u { h3 = seg_advance(j, g3, h3); }
+        var zv = vec2<f32>(0.0, 0.0);
+        if nseg > 0u { zv = seg_road(j + 1u, g0, h0, zv); }
+        if nseg > 1u { zv = seg_road(j + 1u, g1, h1, zv); }
+        if nseg > 2u { zv = seg_road(j + 1u, g2, h2, zv); }
+        if nseg > 3u { zv = seg_road(j + 1u, g3, h3, zv); }
+        let r1 = harmonics_road(j + 1u, zv);
+        if nseg > 0u { h0 = seg_advance(j + 1u, g0, h0); }
+        if nseg > 1u { h1 = seg_advance(j + 1u, g1, h1); }
+        if nseg > 2u { h2 = seg_advance(j + 1u, g2, h2); }
+        if nseg > 3u { h3 = seg_advance(j + 1u, g3, h3); }
+        zv = vec2<f32>(0.0, 0.0);
+        if nseg > 0u { zv = seg_road(j + 2u, g0, h0, zv); }
+        if nseg > 1u { zv = seg_road(j + 2u, g1, h1, zv); }
+        if nseg > 2u { zv = seg_road(j + 2u, g2, h2, zv); }
+        if nseg > 3u { zv = seg_road(j + 2u, g3, h3, zv); }
+        let r2 = harmonics_road(j + 2u, zv);
         y = rk4(j, y, road, r1, r2);
         road = r2;
         n = n + 1u;
@@ -536,14 +586,10 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     st.road_v = road.y;
     st.steps_done = n;
     st.status = status;
-    for (var i = 0u; i < P.segment_count; i++) {
-        let o = i * SEG_WORDS;
-        st.seg[o] = seg_state[i].hi;
-        st.seg[o + 1u] = seg_state[i].lo;
-        st.seg[o + 2u] = seg_state[i].d2;
-        st.seg[o + 3u] = seg_state[i].d1;
-        st.seg[o + 4u] = seg_state[i].d0;
-    }
+    if nseg > 0u { save_phase(&st, 0u, h0); }
+    if nseg > 1u { save_phase(&st, 1u, h1); }
+    if nseg > 2u { save_phase(&st, 2u, h2); }
+    if nseg > 3u { save_phase(&st, 3u, h3); }
     states[v] = st;
     let a = v * chunk.acc_stride;
     acc[a] = n;
