@@ -12,6 +12,13 @@
 
 // Harmonics K of the least-squares fit (replaced by the host: the batch's largest K).
 const HARMONICS: u32 = 5u;
+// Features some variant of the batch uses (replaced by the host, see pipeline.rs KernelSpec):
+// OR of the feature flags, damper kinds present (bit kind >> 1), most segments of a variant,
+// whether any segment tapers. Code for an absent feature is removed when the kernel compiles.
+const ANY_FLAGS: u32 = 0xffffffffu;
+const DAMPER_KINDS: u32 = 15u;
+const SEGMENTS: u32 = 4u;
+const TAPER: bool = true;
 // Basis functions of the fit: 1, cos kθ, sin kθ for k = 1..K.
 const NB: u32 = 2u * HARMONICS + 1u;
 // Channels of the fit on the device: road z_r, z_M, z_m, z̈_M, z̈_m, deflection, ΔF_t, F_d.
@@ -200,6 +207,16 @@ var<private> st_sum: array<f32, 7>;
 var<private> st_sq: array<f32, 7>;
 var<private> proj: array<f32, NB * CH>;
 
+// Whether this variant uses feature f (constant false when no variant of the batch does).
+fn has(f: u32) -> bool {
+    return (ANY_FLAGS & f) != 0u && (P.flags & f) != 0u;
+}
+
+// Whether damper kind k is present in the batch (a constant).
+fn damper_kind_present(k: u32) -> bool {
+    return (DAMPER_KINDS & (1u << (k >> 1u))) != 0u;
+}
+
 // ---- characteristics ----
 
 // One step of the branch-free binary search: advance i by s while the point stays <= x.
@@ -233,7 +250,7 @@ fn table_eval(first: u32, len: u32, x: f32) -> f32 {
 // Absent stops have zero stiffness and a gap out of reach.
 fn spring_force(x: f32) -> f32 {
     var f: f32;
-    if (P.flags & F_SPRING_TABLE) != 0u {
+    if has(F_SPRING_TABLE) {
         f = table_eval(P.spring_table, P.spring_table_len, x);
     } else {
         f = P.spring_rate * x;
@@ -248,15 +265,18 @@ fn spring_force(x: f32) -> f32 {
 // Static damper characteristic F_s(v, u) (N) at compression velocity v (m/s), blend u (1).
 fn damper_static(v: f32, u: f32) -> f32 {
     let kind = P.flags & F_DAMPER_MASK;
-    if kind == DAMPER_LINEAR {
+    if damper_kind_present(DAMPER_LINEAR) && kind == DAMPER_LINEAR {
         return P.damper_c_low * v;
     }
-    if kind == DAMPER_BILINEAR {
+    if damper_kind_present(DAMPER_BILINEAR) && kind == DAMPER_BILINEAR {
         let vc = min(max(v, -P.damper_v_knee), P.damper_v_knee);
         return P.damper_c_high * v + (P.damper_c_low - P.damper_c_high) * vc;
     }
+    if !damper_kind_present(DAMPER_TABLE) && !damper_kind_present(DAMPER_ADJUSTABLE) {
+        return 0.0;
+    }
     let fs = table_eval(P.damper_table, P.damper_table_len, v);
-    if kind == DAMPER_TABLE {
+    if !damper_kind_present(DAMPER_ADJUSTABLE) || kind == DAMPER_TABLE {
         return fs;
     }
     return fs + u * (table_eval(P.firm_table, P.firm_table_len, v) - fs);
@@ -264,7 +284,7 @@ fn damper_static(v: f32, u: f32) -> f32 {
 
 // Dry friction F_c tanh(v / v_ε) (N).
 fn friction(v: f32) -> f32 {
-    if (P.flags & F_FRICTION) != 0u {
+    if has(F_FRICTION) {
         return P.friction_force * tanh_f(v * P.inv_friction_velocity);
     }
     return 0.0;
@@ -273,7 +293,7 @@ fn friction(v: f32) -> f32 {
 // Dynamic tire force ΔF_t (N) for Δz = z_r - z_m (m), Δż (m/s); never below -W with lift-off.
 fn tire_force(dz: f32, dv: f32) -> f32 {
     let f = P.tire_stiffness * dz + P.tire_damping * dv;
-    if (P.flags & F_LIFT_OFF) != 0u {
+    if has(F_LIFT_OFF) {
         return max(f, -P.wheel_load);
     }
     return f;
@@ -284,7 +304,7 @@ fn forces(y: Y, road: vec2<f32>) -> Forces {
     let vc = y.vu - y.vs;
     let fs = spring_force(defl);
     var fv: f32;
-    if (P.flags & F_HYSTERESIS) != 0u {
+    if has(F_HYSTERESIS) {
         fv = y.fh;
     } else {
         fv = damper_static(vc, y.u);
@@ -298,11 +318,11 @@ fn forces(y: Y, road: vec2<f32>) -> Forces {
 fn deriv(j: u32, y: Y, road: vec2<f32>) -> Y {
     let f = forces(y, road);
     var d = Y(y.vs, f.acc_s, y.vu, f.acc_u, 0.0, 0.0);
-    if (P.flags & F_HYSTERESIS) != 0u {
+    if has(F_HYSTERESIS) {
         let vc = y.vu - y.vs;
         d.fh = (damper_static(vc, y.u) - y.fh) * P.inv_hysteresis_time;
     }
-    if (P.flags & F_CONTROL) != 0u {
+    if has(F_CONTROL) {
         let cmd = select(P.control_initial, P.control_command, j >= P.control_half_step);
         d.u = (cmd - y.u) * P.inv_response_time;
     }
@@ -357,7 +377,7 @@ fn seg_road(j: u32, sg: Segment, ph: Phase, zv: vec2<f32>) -> vec2<f32> {
         let tau = f32(j - sg.j_start) * P.half_h + sg.tau_start;
         var w = 1.0;
         var dw = 0.0;
-        if sg.taper > 0.0 {
+        if TAPER && sg.taper > 0.0 {
             // distance to the nearer end (s), each from its own end so that it stays exact
             let to_end = f32(sg.j_end - j) * P.half_h + sg.tau_end;
             let rising = tau < sg.taper;
@@ -407,9 +427,9 @@ fn observe(n: u32, y: Y, road: vec2<f32>) {
     let f = forces(y, road);
     let defl = y.zu - y.zs;
     let vals = array<f32, 8>(road.x, y.zs, y.zu, f.acc_s, f.acc_u, defl, f.tire, f.damper);
-    let lifted = (P.flags & F_LIFT_OFF) != 0u && f.tire <= -P.wheel_load;
+    let lifted = has(F_LIFT_OFF) && f.tire <= -P.wheel_load;
     let bump = defl > P.bump_gap || defl > P.hard_compression;
-    if (P.flags & F_RECORD) != 0u && n_samples < chunk.rec_capacity {
+    if has(F_RECORD) && n_samples < chunk.rec_capacity {
         let o = (P.record_slot * chunk.rec_capacity + n_samples) * REC_WORDS;
         for (var c = 0u; c < 8u; c++) {
             rec[o + c] = bitcast<u32>(vals[c]);
@@ -426,7 +446,7 @@ fn observe(n: u32, y: Y, road: vec2<f32>) {
         st_sum[c] = st_sum[c] + x;
         st_sq[c] = st_sq[c] + x * x;
     }
-    if (P.flags & F_HARMONIC) != 0u {
+    if has(F_HARMONIC) {
         // basis 1, cos kθ, sin kθ at θ = 2π f n dt, by angle addition from the exact phase
         let sc1 = sincos_turns(phase_at(n, P.fit_inc_hi, P.fit_inc_lo, 0u, 0u));
         add_proj(0u, 1.0, vals);
@@ -440,7 +460,7 @@ fn observe(n: u32, y: Y, road: vec2<f32>) {
             ck = cn;
         }
     }
-    if (P.flags & F_HISTOGRAM) != 0u {
+    if has(F_HISTOGRAM) {
         let o = V * chunk.hist_stride;
         if defl < P.hist_lo {
             hist[o] = hist[o] + 1u;
@@ -498,7 +518,7 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
         st.zu = 0.0;
         st.vu = 0.0;
         st.fh = 0.0;
-        st.u = select(0.0, P.control_initial, (P.flags & F_CONTROL) != 0u);
+        st.u = select(0.0, P.control_initial, has(F_CONTROL));
         st.steps_done = 0u;
         st.status = 0u;
     }
@@ -528,10 +548,10 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     var road = vec2<f32>(st.road_z, st.road_v);
     if chunk.first != 0u {
         var zv = vec2<f32>(0.0, 0.0);
-        if nseg > 0u { zv = seg_road(0u, g0, h0, zv); }
-        if nseg > 1u { zv = seg_road(0u, g1, h1, zv); }
-        if nseg > 2u { zv = seg_road(0u, g2, h2, zv); }
-        if nseg > 3u { zv = seg_road(0u, g3, h3, zv); }
+        if SEGMENTS > 0u && nseg > 0u { zv = seg_road(0u, g0, h0, zv); }
+        if SEGMENTS > 1u && nseg > 1u { zv = seg_road(0u, g1, h1, zv); }
+        if SEGMENTS > 2u && nseg > 2u { zv = seg_road(0u, g2, h2, zv); }
+        if SEGMENTS > 3u && nseg > 3u { zv = seg_road(0u, g3, h3, zv); }
         road = harmonics_road(0u, zv);
         if P.sample_start == 0u {
             observe(0u, y, road);
@@ -545,25 +565,25 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
             break;
         }
         let j = 2u * n;
-        if nseg > 0u { h0 = seg_advance(j, g0, h0); }
-        if nseg > 1u { h1 = seg_advance(j, g1, h1); }
-        if nseg > 2u { h2 = seg_advance(j, g2, h2); }
-        if nseg > 3u { h3 = seg_advance(j, g3, h3); }
+        if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j, g0, h0); }
+        if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j, g1, h1); }
+        if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j, g2, h2); }
+        if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j, g3, h3); }
         var zv = vec2<f32>(0.0, 0.0);
-        if nseg > 0u { zv = seg_road(j + 1u, g0, h0, zv); }
-        if nseg > 1u { zv = seg_road(j + 1u, g1, h1, zv); }
-        if nseg > 2u { zv = seg_road(j + 1u, g2, h2, zv); }
-        if nseg > 3u { zv = seg_road(j + 1u, g3, h3, zv); }
+        if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 1u, g0, h0, zv); }
+        if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 1u, g1, h1, zv); }
+        if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 1u, g2, h2, zv); }
+        if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 1u, g3, h3, zv); }
         let r1 = harmonics_road(j + 1u, zv);
-        if nseg > 0u { h0 = seg_advance(j + 1u, g0, h0); }
-        if nseg > 1u { h1 = seg_advance(j + 1u, g1, h1); }
-        if nseg > 2u { h2 = seg_advance(j + 1u, g2, h2); }
-        if nseg > 3u { h3 = seg_advance(j + 1u, g3, h3); }
+        if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j + 1u, g0, h0); }
+        if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j + 1u, g1, h1); }
+        if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j + 1u, g2, h2); }
+        if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j + 1u, g3, h3); }
         zv = vec2<f32>(0.0, 0.0);
-        if nseg > 0u { zv = seg_road(j + 2u, g0, h0, zv); }
-        if nseg > 1u { zv = seg_road(j + 2u, g1, h1, zv); }
-        if nseg > 2u { zv = seg_road(j + 2u, g2, h2, zv); }
-        if nseg > 3u { zv = seg_road(j + 2u, g3, h3, zv); }
+        if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 2u, g0, h0, zv); }
+        if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 2u, g1, h1, zv); }
+        if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 2u, g2, h2, zv); }
+        if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 2u, g3, h3, zv); }
         let r2 = harmonics_road(j + 2u, zv);
         y = rk4(j, y, road, r1, r2);
         road = r2;
@@ -586,10 +606,10 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     st.road_v = road.y;
     st.steps_done = n;
     st.status = status;
-    if nseg > 0u { save_phase(&st, 0u, h0); }
-    if nseg > 1u { save_phase(&st, 1u, h1); }
-    if nseg > 2u { save_phase(&st, 2u, h2); }
-    if nseg > 3u { save_phase(&st, 3u, h3); }
+    if SEGMENTS > 0u && nseg > 0u { save_phase(&st, 0u, h0); }
+    if SEGMENTS > 1u && nseg > 1u { save_phase(&st, 1u, h1); }
+    if SEGMENTS > 2u && nseg > 2u { save_phase(&st, 2u, h2); }
+    if SEGMENTS > 3u && nseg > 3u { save_phase(&st, 3u, h3); }
     states[v] = st;
     let a = v * chunk.acc_stride;
     acc[a] = n;
@@ -604,7 +624,7 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
         acc[o + 2u] = bitcast<u32>(st_sum[c]);
         acc[o + 3u] = bitcast<u32>(st_sq[c]);
     }
-    if (P.flags & F_HARMONIC) != 0u {
+    if has(F_HARMONIC) {
         for (var i = 0u; i < NB * CH; i++) {
             acc[a + ACC_HEAD + i] = bitcast<u32>(proj[i]);
         }

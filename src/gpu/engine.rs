@@ -43,7 +43,7 @@ pub struct Plan {
 
 #[derive(Default)]
 struct Cache {
-    pipelines: HashMap<usize, Pipeline>,
+    pipelines: HashMap<pipeline::KernelSpec, Pipeline>,
     buffers: HashMap<&'static str, wgpu::Buffer>,
 }
 
@@ -183,9 +183,9 @@ impl GpuEngine {
         })
     }
 
-    fn pipeline_for(&self, cache: &mut Cache, k: usize) -> Result<()> {
+    fn pipeline_for(&self, cache: &mut Cache, k: pipeline::KernelSpec) -> Result<()> {
         if let std::collections::hash_map::Entry::Vacant(e) = cache.pipelines.entry(k) {
-            let p = pipeline::kernel(&self.ctx.device, k)?;
+            let p = pipeline::kernel(&self.ctx.device, &k)?;
             self.ctx.check()?;
             e.insert(p);
         }
@@ -229,7 +229,8 @@ impl GpuEngine {
     ) -> Result<Vec<VariantResult>> {
         let dev = &self.ctx.device;
         let queue = &self.ctx.queue;
-        self.pipeline_for(cache, batch.shader_harmonics)?;
+        let spec = pipeline::KernelSpec::of(batch);
+        self.pipeline_for(cache, spec)?;
         let nmax = plan.variants_per_batch.min(jobs.len()).max(1);
         let acc_bytes = (nmax * batch.acc_stride * 4) as u64;
         let rec_bytes = (batch.record_slots.len() * batch.rec_capacity * REC_WORDS * 4) as u64;
@@ -271,7 +272,7 @@ impl GpuEngine {
         queue.write_buffer(&tables, 0, bytes(&batch.tables));
         queue.write_buffer(&segments, 0, bytes(&batch.segments));
         queue.write_buffer(&harmonics, 0, bytes(&batch.harmonics));
-        let pipe = &cache.pipelines[&batch.shader_harmonics];
+        let pipe = &cache.pipelines[&spec];
         let entries: Vec<wgpu::BindGroupEntry> = [
             &chunk_buf, &params, &tables, &segments, &harmonics, &states, &acc, &hist, &rec,
         ]

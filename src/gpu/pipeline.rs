@@ -13,11 +13,90 @@ pub const PROBE_WGSL: &str = include_str!("../../shaders/phase_probe.wgsl");
 
 /// The line of the kernel the host rewrites with the batch's harmonic count.
 const HARMONICS_LINE: &str = "const HARMONICS: u32 = 5u;";
+/// The lines of the kernel the host rewrites with the batch's model features.
+const ANY_FLAGS_LINE: &str = "const ANY_FLAGS: u32 = 0xffffffffu;";
+const DAMPER_KINDS_LINE: &str = "const DAMPER_KINDS: u32 = 15u;";
+const SEGMENTS_LINE: &str = "const SEGMENTS: u32 = 4u;";
+const TAPER_LINE: &str = "const TAPER: bool = true;";
 
-/// The kernel's full source for a fit of `harmonics` harmonics (at least 1).
+/// What one compiled kernel supports: the batch's fit size and the union of its variants'
+/// features. A software rasteriser (llvmpipe) runs both sides of every branch under a lane mask,
+/// so code a batch never needs is removed at compile time instead of skipped at run time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct KernelSpec {
+    /// Harmonics of the fit (at least 1).
+    pub harmonics: usize,
+    /// OR of the variants' feature flags, damper kind bits excluded (`layout::F_*`).
+    pub any_flags: u32,
+    /// Damper kinds present: bit `kind >> 1` for each kind (`layout::DAMPER_*`).
+    pub damper_kinds: u32,
+    /// Most road segments of one variant (at most 4).
+    pub segments: u32,
+    /// Whether any segment has a taper.
+    pub taper: bool,
+}
+
+impl KernelSpec {
+    /// The kernel with every feature, for `harmonics` fitted harmonics.
+    pub fn all(harmonics: usize) -> Self {
+        Self {
+            harmonics: harmonics.max(1),
+            any_flags: u32::MAX,
+            damper_kinds: 15,
+            segments: 4,
+            taper: true,
+        }
+    }
+
+    /// The smallest kernel that runs every variant of `batch`.
+    pub fn of(batch: &crate::gpu::pack::Batch) -> Self {
+        use crate::gpu::layout::F_DAMPER_MASK;
+        let mut s = Self {
+            harmonics: batch.shader_harmonics.max(1),
+            any_flags: 0,
+            damper_kinds: 0,
+            segments: 0,
+            taper: batch.segments.iter().any(|g| g.taper > 0.0),
+        };
+        for p in &batch.params {
+            s.any_flags |= p.flags & !F_DAMPER_MASK;
+            s.damper_kinds |= 1 << ((p.flags & F_DAMPER_MASK) >> 1);
+            s.segments = s.segments.max(p.segment_count);
+        }
+        s
+    }
+}
+
+/// The kernel's full source for a fit of `harmonics` harmonics (at least 1), every feature.
 pub fn kernel_source(harmonics: usize) -> String {
-    let k = harmonics.max(1);
-    let kernel = KERNEL_WGSL.replacen(HARMONICS_LINE, &format!("const HARMONICS: u32 = {k}u;"), 1);
+    kernel_source_for(&KernelSpec::all(harmonics))
+}
+
+/// The kernel's full source for `spec`.
+pub fn kernel_source_for(spec: &KernelSpec) -> String {
+    let k = spec.harmonics.max(1);
+    let kernel = KERNEL_WGSL
+        .replacen(HARMONICS_LINE, &format!("const HARMONICS: u32 = {k}u;"), 1)
+        .replacen(
+            ANY_FLAGS_LINE,
+            &format!("const ANY_FLAGS: u32 = {:#x}u;", spec.any_flags),
+            1,
+        )
+        .replacen(
+            DAMPER_KINDS_LINE,
+            &format!("const DAMPER_KINDS: u32 = {}u;", spec.damper_kinds & 15),
+            1,
+        )
+        .replacen(
+            SEGMENTS_LINE,
+            &format!("const SEGMENTS: u32 = {}u;", spec.segments.min(4)),
+            1,
+        )
+        .replacen(
+            TAPER_LINE,
+            &format!("const TAPER: bool = {};", spec.taper),
+            1,
+        );
     format!("{FMATH_WGSL}\n{PHASE_WGSL}\n{kernel}")
 }
 
@@ -114,12 +193,12 @@ fn build(
     Ok(Pipeline { pipeline, layout })
 }
 
-/// The quarter-car kernel for `harmonics` fitted harmonics.
-pub fn kernel(device: &wgpu::Device, harmonics: usize) -> Result<Pipeline> {
+/// The quarter-car kernel for `spec`.
+pub fn kernel(device: &wgpu::Device, spec: &KernelSpec) -> Result<Pipeline> {
     build(
         device,
         "quarter_car",
-        &kernel_source(harmonics),
+        &kernel_source_for(spec),
         "integrate",
         &KERNEL_BINDINGS,
     )
@@ -146,6 +225,31 @@ mod tests {
             let m = validate("quarter_car", &kernel_source(k)).unwrap_or_else(|e| panic!("{e}"));
             assert!(m.entry_points.iter().any(|e| e.name == "integrate"));
             assert!(kernel_source(k).contains(&format!("const HARMONICS: u32 = {k}u;")));
+        }
+        // every specialisation is valid too, and the host's lines are found in the kernel
+        for line in [
+            HARMONICS_LINE,
+            ANY_FLAGS_LINE,
+            DAMPER_KINDS_LINE,
+            SEGMENTS_LINE,
+            TAPER_LINE,
+        ] {
+            assert!(KERNEL_WGSL.contains(line), "{line}");
+        }
+        for segments in 0..=4 {
+            for damper_kinds in [1, 2, 4, 8, 6, 15] {
+                for any_flags in [0, crate::gpu::layout::F_HARMONIC, u32::MAX] {
+                    let spec = KernelSpec {
+                        harmonics: 3,
+                        any_flags,
+                        damper_kinds,
+                        segments,
+                        taper: segments % 2 == 0,
+                    };
+                    validate("quarter_car", &kernel_source_for(&spec))
+                        .unwrap_or_else(|e| panic!("{spec:?}: {e}"));
+                }
+            }
         }
         let m = validate("phase_probe", &probe_source()).unwrap_or_else(|e| panic!("{e}"));
         assert!(m.entry_points.iter().any(|e| e.name == "probe_phase"));
