@@ -560,40 +560,57 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     var n = st.steps_done;
     var status = st.status;
     let end = min(chunk.step_end, P.steps);
+    // the first output step after n: sample_start, then every decimation-th step (a counter
+    // instead of a remainder per step)
+    let m0 = n + 1u;
+    var next = P.sample_start;
+    if m0 > P.sample_start {
+        let r = (m0 - P.sample_start) % P.decimation;
+        next = m0 + select(P.decimation - r, 0u, r == 0u);
+    }
+    // steps in runs up to the next output sample, so that a SIMD driver (llvmpipe, which runs
+    // both sides of every branch) evaluates the observers once per sample, not once per step
     loop {
         if n >= end || status != 0u {
             break;
         }
-        let j = 2u * n;
-        if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j, g0, h0); }
-        if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j, g1, h1); }
-        if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j, g2, h2); }
-        if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j, g3, h3); }
-        var zv = vec2<f32>(0.0, 0.0);
-        if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 1u, g0, h0, zv); }
-        if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 1u, g1, h1, zv); }
-        if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 1u, g2, h2, zv); }
-        if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 1u, g3, h3, zv); }
-        let r1 = harmonics_road(j + 1u, zv);
-        if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j + 1u, g0, h0); }
-        if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j + 1u, g1, h1); }
-        if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j + 1u, g2, h2); }
-        if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j + 1u, g3, h3); }
-        zv = vec2<f32>(0.0, 0.0);
-        if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 2u, g0, h0, zv); }
-        if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 2u, g1, h1, zv); }
-        if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 2u, g2, h2, zv); }
-        if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 2u, g3, h3, zv); }
-        let r2 = harmonics_road(j + 2u, zv);
-        y = rk4(j, y, road, r1, r2);
-        road = r2;
-        n = n + 1u;
-        if !healthy(y) {
-            status = 1u;
-            break;
+        let stop = min(end, next);
+        loop {
+            if n >= stop {
+                break;
+            }
+            let j = 2u * n;
+            if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j, g0, h0); }
+            if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j, g1, h1); }
+            if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j, g2, h2); }
+            if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j, g3, h3); }
+            var zv = vec2<f32>(0.0, 0.0);
+            if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 1u, g0, h0, zv); }
+            if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 1u, g1, h1, zv); }
+            if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 1u, g2, h2, zv); }
+            if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 1u, g3, h3, zv); }
+            let r1 = harmonics_road(j + 1u, zv);
+            if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j + 1u, g0, h0); }
+            if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j + 1u, g1, h1); }
+            if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j + 1u, g2, h2); }
+            if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j + 1u, g3, h3); }
+            zv = vec2<f32>(0.0, 0.0);
+            if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 2u, g0, h0, zv); }
+            if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 2u, g1, h1, zv); }
+            if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 2u, g2, h2, zv); }
+            if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 2u, g3, h3, zv); }
+            let r2 = harmonics_road(j + 2u, zv);
+            y = rk4(j, y, road, r1, r2);
+            road = r2;
+            n = n + 1u;
+            if !healthy(y) {
+                status = 1u;
+                break;
+            }
         }
-        if n >= P.sample_start && (n - P.sample_start) % P.decimation == 0u {
+        if status == 0u && n == next {
             observe(n, y, road);
+            next = next + P.decimation;
         }
     }
     st.zs = y.zs;
