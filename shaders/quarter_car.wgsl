@@ -541,8 +541,18 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
         st_sum[c] = 0.0;
         st_sq[c] = 0.0;
     }
-    for (var i = 0u; i < NB * CH; i++) {
-        proj[i] = 0.0;
+    // by rows of 8, so that the compiler unrolls the loop and every index into proj is a
+    // constant (a dynamically indexed private array lives in slow scratch memory on llvmpipe)
+    for (var r = 0u; r < NB; r++) {
+        let o = r * CH;
+        proj[o] = 0.0;
+        proj[o + 1u] = 0.0;
+        proj[o + 2u] = 0.0;
+        proj[o + 3u] = 0.0;
+        proj[o + 4u] = 0.0;
+        proj[o + 5u] = 0.0;
+        proj[o + 6u] = 0.0;
+        proj[o + 7u] = 0.0;
     }
     var y = Y(st.zs, st.vs, st.zu, st.vu, st.fh, st.u);
     var road = vec2<f32>(st.road_z, st.road_v);
@@ -642,8 +652,17 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
         acc[o + 3u] = bitcast<u32>(st_sq[c]);
     }
     if has(F_HARMONIC) {
-        for (var i = 0u; i < NB * CH; i++) {
-            acc[a + ACC_HEAD + i] = bitcast<u32>(proj[i]);
+        for (var r = 0u; r < NB; r++) {
+            let o = r * CH;
+            let b = a + ACC_HEAD + o;
+            acc[b] = bitcast<u32>(proj[o]);
+            acc[b + 1u] = bitcast<u32>(proj[o + 1u]);
+            acc[b + 2u] = bitcast<u32>(proj[o + 2u]);
+            acc[b + 3u] = bitcast<u32>(proj[o + 3u]);
+            acc[b + 4u] = bitcast<u32>(proj[o + 4u]);
+            acc[b + 5u] = bitcast<u32>(proj[o + 5u]);
+            acc[b + 6u] = bitcast<u32>(proj[o + 6u]);
+            acc[b + 7u] = bitcast<u32>(proj[o + 7u]);
         }
     }
 }
