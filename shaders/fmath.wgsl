@@ -18,12 +18,10 @@ fn sincos_turns(p: u32) -> vec2<f32> {
     let z = x * x;
     let s = ((-1.9515295891e-4 * z + 8.3321608736e-3) * z - 1.6666654611e-1) * z * x + x;
     let c = ((2.443315711809948e-5 * z - 1.388731625493765e-3) * z + 4.166664568298827e-2) * z * z - 0.5 * z + 1.0;
-    switch q {
-        case 0u: { return vec2<f32>(s, c); }
-        case 1u: { return vec2<f32>(c, -s); }
-        case 2u: { return vec2<f32>(-s, -c); }
-        default: { return vec2<f32>(-c, s); }
-    }
+    // quadrant q: (s, c), (c, -s), (-s, -c), (-c, s), by selects (no switch: a SIMD driver
+    // would run every case under a mask); negation is exact, so the values are the same
+    let r1 = select(vec2<f32>(s, c), vec2<f32>(c, -s), (q & 1u) != 0u);
+    return select(r1, -r1, (q & 2u) != 0u);
 }
 
 // The angle 2π p / 2^32 reduced to [-π, π) (rad).
