@@ -16,6 +16,8 @@ const HARMONICS: u32 = 5u;
 // OR of the feature flags, damper kinds present (bit kind >> 1), most segments of a variant,
 // whether any segment tapers. Code for an absent feature is removed when the kernel compiles.
 const ANY_FLAGS: u32 = 0xffffffffu;
+// AND of the feature flags: features every variant of the batch uses (their tests fold away).
+const ALL_FLAGS: u32 = 0u;
 const DAMPER_KINDS: u32 = 15u;
 const SEGMENTS: u32 = 4u;
 const TAPER: bool = true;
@@ -209,7 +211,7 @@ var<private> proj: array<f32, NB * CH>;
 
 // Whether this variant uses feature f (constant false when no variant of the batch does).
 fn has(f: u32) -> bool {
-    return (ANY_FLAGS & f) != 0u && (P.flags & f) != 0u;
+    return (ALL_FLAGS & f) != 0u || ((ANY_FLAGS & f) != 0u && (P.flags & f) != 0u);
 }
 
 // Whether damper kind k is present in the batch (a constant).
@@ -217,15 +219,20 @@ fn damper_kind_present(k: u32) -> bool {
     return (DAMPER_KINDS & (1u << (k >> 1u))) != 0u;
 }
 
+// Whether this variant's damper is of kind k (constant when the batch has one kind only).
+fn damper_is(k: u32) -> bool {
+    return damper_kind_present(k)
+        && (DAMPER_KINDS == (1u << (k >> 1u)) || (P.flags & F_DAMPER_MASK) == k);
+}
+
 // ---- characteristics ----
 
 // One step of the branch-free binary search: advance i by s while the point stays <= x.
 fn probe(first: u32, last: u32, i: u32, s: u32, x: f32) -> u32 {
     let k = i + s;
-    if k <= last && tables[first + min(k, last)].x <= x {
-        return k;
-    }
-    return i;
+    // the load is always in range; a select, not a branch around it
+    let t = tables[first + min(k, last)].x;
+    return select(i, k, k <= last && t <= x);
 }
 
 // y(x) of the piecewise-linear table at `first` with `len` points (x, y, slope): the segment is
@@ -264,11 +271,10 @@ fn spring_force(x: f32) -> f32 {
 
 // Static damper characteristic F_s(v, u) (N) at compression velocity v (m/s), blend u (1).
 fn damper_static(v: f32, u: f32) -> f32 {
-    let kind = P.flags & F_DAMPER_MASK;
-    if damper_kind_present(DAMPER_LINEAR) && kind == DAMPER_LINEAR {
+    if damper_is(DAMPER_LINEAR) {
         return P.damper_c_low * v;
     }
-    if damper_kind_present(DAMPER_BILINEAR) && kind == DAMPER_BILINEAR {
+    if damper_is(DAMPER_BILINEAR) {
         let vc = min(max(v, -P.damper_v_knee), P.damper_v_knee);
         return P.damper_c_high * v + (P.damper_c_low - P.damper_c_high) * vc;
     }
@@ -276,7 +282,7 @@ fn damper_static(v: f32, u: f32) -> f32 {
         return 0.0;
     }
     let fs = table_eval(P.damper_table, P.damper_table_len, v);
-    if !damper_kind_present(DAMPER_ADJUSTABLE) || kind == DAMPER_TABLE {
+    if !damper_kind_present(DAMPER_ADJUSTABLE) || damper_is(DAMPER_TABLE) {
         return fs;
     }
     return fs + u * (table_eval(P.firm_table, P.firm_table_len, v) - fs);

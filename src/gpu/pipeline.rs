@@ -15,6 +15,7 @@ pub const PROBE_WGSL: &str = include_str!("../../shaders/phase_probe.wgsl");
 const HARMONICS_LINE: &str = "const HARMONICS: u32 = 5u;";
 /// The lines of the kernel the host rewrites with the batch's model features.
 const ANY_FLAGS_LINE: &str = "const ANY_FLAGS: u32 = 0xffffffffu;";
+const ALL_FLAGS_LINE: &str = "const ALL_FLAGS: u32 = 0u;";
 const DAMPER_KINDS_LINE: &str = "const DAMPER_KINDS: u32 = 15u;";
 const SEGMENTS_LINE: &str = "const SEGMENTS: u32 = 4u;";
 const TAPER_LINE: &str = "const TAPER: bool = true;";
@@ -28,6 +29,8 @@ pub struct KernelSpec {
     pub harmonics: usize,
     /// OR of the variants' feature flags, damper kind bits excluded (`layout::F_*`).
     pub any_flags: u32,
+    /// AND of the variants' feature flags, damper kind bits excluded.
+    pub all_flags: u32,
     /// Damper kinds present: bit `kind >> 1` for each kind (`layout::DAMPER_*`).
     pub damper_kinds: u32,
     /// Most road segments of one variant (at most 4).
@@ -42,6 +45,7 @@ impl KernelSpec {
         Self {
             harmonics: harmonics.max(1),
             any_flags: u32::MAX,
+            all_flags: 0,
             damper_kinds: 15,
             segments: 4,
             taper: true,
@@ -54,12 +58,14 @@ impl KernelSpec {
         let mut s = Self {
             harmonics: batch.shader_harmonics.max(1),
             any_flags: 0,
+            all_flags: if batch.params.is_empty() { 0 } else { u32::MAX },
             damper_kinds: 0,
             segments: 0,
             taper: batch.segments.iter().any(|g| g.taper > 0.0),
         };
         for p in &batch.params {
             s.any_flags |= p.flags & !F_DAMPER_MASK;
+            s.all_flags &= p.flags & !F_DAMPER_MASK;
             s.damper_kinds |= 1 << ((p.flags & F_DAMPER_MASK) >> 1);
             s.segments = s.segments.max(p.segment_count);
         }
@@ -80,6 +86,14 @@ pub fn kernel_source_for(spec: &KernelSpec) -> String {
         .replacen(
             ANY_FLAGS_LINE,
             &format!("const ANY_FLAGS: u32 = {:#x}u;", spec.any_flags),
+            1,
+        )
+        .replacen(
+            ALL_FLAGS_LINE,
+            &format!(
+                "const ALL_FLAGS: u32 = {:#x}u;",
+                spec.all_flags & spec.any_flags
+            ),
             1,
         )
         .replacen(
@@ -242,6 +256,7 @@ mod tests {
                     let spec = KernelSpec {
                         harmonics: 3,
                         any_flags,
+                        all_flags: any_flags & 0x55,
                         damper_kinds,
                         segments,
                         taper: segments % 2 == 0,
