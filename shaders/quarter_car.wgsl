@@ -12,6 +12,15 @@
 
 // Harmonics K of the least-squares fit (replaced by the host: the batch's largest K).
 const HARMONICS: u32 = 5u;
+// Features some variant of the batch uses (replaced by the host, see pipeline.rs KernelSpec):
+// OR of the feature flags, damper kinds present (bit kind >> 1), most segments of a variant,
+// whether any segment tapers. Code for an absent feature is removed when the kernel compiles.
+const ANY_FLAGS: u32 = 0xffffffffu;
+// AND of the feature flags: features every variant of the batch uses (their tests fold away).
+const ALL_FLAGS: u32 = 0u;
+const DAMPER_KINDS: u32 = 15u;
+const SEGMENTS: u32 = 4u;
+const TAPER: bool = true;
 // Basis functions of the fit: 1, cos kθ, sin kθ for k = 1..K.
 const NB: u32 = 2u * HARMONICS + 1u;
 // Channels of the fit on the device: road z_r, z_M, z_m, z̈_M, z̈_m, deflection, ΔF_t, F_d.
@@ -191,7 +200,6 @@ struct Forces {
 
 var<private> P: Params;
 var<private> V: u32;
-var<private> seg_state: array<Phase, 4>;
 var<private> n_samples: u32;
 var<private> n_lifted: u32;
 var<private> n_bump: u32;
@@ -201,15 +209,30 @@ var<private> st_sum: array<f32, 7>;
 var<private> st_sq: array<f32, 7>;
 var<private> proj: array<f32, NB * CH>;
 
+// Whether this variant uses feature f (constant false when no variant of the batch does).
+fn has(f: u32) -> bool {
+    return (ALL_FLAGS & f) != 0u || ((ANY_FLAGS & f) != 0u && (P.flags & f) != 0u);
+}
+
+// Whether damper kind k is present in the batch (a constant).
+fn damper_kind_present(k: u32) -> bool {
+    return (DAMPER_KINDS & (1u << (k >> 1u))) != 0u;
+}
+
+// Whether this variant's damper is of kind k (constant when the batch has one kind only).
+fn damper_is(k: u32) -> bool {
+    return damper_kind_present(k)
+        && (DAMPER_KINDS == (1u << (k >> 1u)) || (P.flags & F_DAMPER_MASK) == k);
+}
+
 // ---- characteristics ----
 
 // One step of the branch-free binary search: advance i by s while the point stays <= x.
 fn probe(first: u32, last: u32, i: u32, s: u32, x: f32) -> u32 {
     let k = i + s;
-    if k <= last && tables[first + min(k, last)].x <= x {
-        return k;
-    }
-    return i;
+    // the load is always in range; a select, not a branch around it
+    let t = tables[first + min(k, last)].x;
+    return select(i, k, k <= last && t <= x);
 }
 
 // y(x) of the piecewise-linear table at `first` with `len` points (x, y, slope): the segment is
@@ -234,7 +257,7 @@ fn table_eval(first: u32, len: u32, x: f32) -> f32 {
 // Absent stops have zero stiffness and a gap out of reach.
 fn spring_force(x: f32) -> f32 {
     var f: f32;
-    if (P.flags & F_SPRING_TABLE) != 0u {
+    if has(F_SPRING_TABLE) {
         f = table_eval(P.spring_table, P.spring_table_len, x);
     } else {
         f = P.spring_rate * x;
@@ -248,16 +271,18 @@ fn spring_force(x: f32) -> f32 {
 
 // Static damper characteristic F_s(v, u) (N) at compression velocity v (m/s), blend u (1).
 fn damper_static(v: f32, u: f32) -> f32 {
-    let kind = P.flags & F_DAMPER_MASK;
-    if kind == DAMPER_LINEAR {
+    if damper_is(DAMPER_LINEAR) {
         return P.damper_c_low * v;
     }
-    if kind == DAMPER_BILINEAR {
+    if damper_is(DAMPER_BILINEAR) {
         let vc = min(max(v, -P.damper_v_knee), P.damper_v_knee);
         return P.damper_c_high * v + (P.damper_c_low - P.damper_c_high) * vc;
     }
+    if !damper_kind_present(DAMPER_TABLE) && !damper_kind_present(DAMPER_ADJUSTABLE) {
+        return 0.0;
+    }
     let fs = table_eval(P.damper_table, P.damper_table_len, v);
-    if kind == DAMPER_TABLE {
+    if !damper_kind_present(DAMPER_ADJUSTABLE) || damper_is(DAMPER_TABLE) {
         return fs;
     }
     return fs + u * (table_eval(P.firm_table, P.firm_table_len, v) - fs);
@@ -265,7 +290,7 @@ fn damper_static(v: f32, u: f32) -> f32 {
 
 // Dry friction F_c tanh(v / v_ε) (N).
 fn friction(v: f32) -> f32 {
-    if (P.flags & F_FRICTION) != 0u {
+    if has(F_FRICTION) {
         return P.friction_force * tanh_f(v * P.inv_friction_velocity);
     }
     return 0.0;
@@ -274,7 +299,7 @@ fn friction(v: f32) -> f32 {
 // Dynamic tire force ΔF_t (N) for Δz = z_r - z_m (m), Δż (m/s); never below -W with lift-off.
 fn tire_force(dz: f32, dv: f32) -> f32 {
     let f = P.tire_stiffness * dz + P.tire_damping * dv;
-    if (P.flags & F_LIFT_OFF) != 0u {
+    if has(F_LIFT_OFF) {
         return max(f, -P.wheel_load);
     }
     return f;
@@ -285,7 +310,7 @@ fn forces(y: Y, road: vec2<f32>) -> Forces {
     let vc = y.vu - y.vs;
     let fs = spring_force(defl);
     var fv: f32;
-    if (P.flags & F_HYSTERESIS) != 0u {
+    if has(F_HYSTERESIS) {
         fv = y.fh;
     } else {
         fv = damper_static(vc, y.u);
@@ -299,11 +324,11 @@ fn forces(y: Y, road: vec2<f32>) -> Forces {
 fn deriv(j: u32, y: Y, road: vec2<f32>) -> Y {
     let f = forces(y, road);
     var d = Y(y.vs, f.acc_s, y.vu, f.acc_u, 0.0, 0.0);
-    if (P.flags & F_HYSTERESIS) != 0u {
+    if has(F_HYSTERESIS) {
         let vc = y.vu - y.vs;
         d.fh = (damper_static(vc, y.u) - y.fh) * P.inv_hysteresis_time;
     }
-    if (P.flags & F_CONTROL) != 0u {
+    if has(F_CONTROL) {
         let cmd = select(P.control_initial, P.control_command, j >= P.control_half_step);
         d.u = (cmd - y.u) * P.inv_response_time;
     }
@@ -340,45 +365,46 @@ fn healthy(y: Y) -> bool {
 
 // ---- road ----
 
-// Moves every active segment's phase from half step j to j + 1.
-fn advance_segments(j: u32) {
-    for (var i = 0u; i < P.segment_count; i++) {
-        let sg = segments[P.segment_first + i];
-        if j >= sg.j_start {
-            seg_state[i] = phase_step(seg_state[i], sg.dd2, sg.dd1, sg.dd0);
-        }
+// Moves one segment's phase from half step j to j + 1 when the segment has started.
+fn seg_advance(j: u32, sg: Segment, ph: Phase) -> Phase {
+    if j >= sg.j_start {
+        return phase_step(ph, sg.dd2, sg.dd1, sg.dd0);
     }
+    return ph;
 }
 
-// Road displacement z_r (m) and velocity ż_r (m/s) at half step j:
-// Σ A w(τ) sin φ and Σ A (w' sin φ + w 2π f(τ) cos φ) over active segments, f(τ) = f_0 + r τ,
-// plus Σ A_i sin θ_i, Σ A_i ω_i cos θ_i over random-road harmonics.
-fn road_at(j: u32) -> vec2<f32> {
-    var z = 0.0;
-    var v = 0.0;
-    for (var i = 0u; i < P.segment_count; i++) {
-        let sg = segments[P.segment_first + i];
-        if j >= sg.j_start && j <= sg.j_end {
-            let sc = sincos_turns(seg_state[i].hi);
-            let tau = f32(j - sg.j_start) * P.half_h + sg.tau_start;
-            var w = 1.0;
-            var dw = 0.0;
-            if sg.taper > 0.0 {
-                // distance to the nearer end (s), each from its own end so that it stays exact
-                let to_end = f32(sg.j_end - j) * P.half_h + sg.tau_end;
-                let rising = tau < sg.taper;
-                if rising || to_end < sg.taper {
-                    let edge = select(to_end, tau, rising);
-                    let tc = sincos_turns(u32(max(edge, 0.0) * sg.taper_turns));
-                    w = 0.5 * (1.0 - tc.y);
-                    dw = select(-sg.taper_slope, sg.taper_slope, rising) * tc.x;
-                }
+// Adds one segment's road displacement and velocity at half step j to zv = (z_r, ż_r):
+// A w(τ) sin φ and A (w' sin φ + w 2π f(τ) cos φ) while the segment is active, f(τ) = f_0 + r τ.
+fn seg_road(j: u32, sg: Segment, ph: Phase, zv: vec2<f32>) -> vec2<f32> {
+    var z = zv.x;
+    var v = zv.y;
+    if j >= sg.j_start && j <= sg.j_end {
+        let sc = sincos_turns(ph.hi);
+        let tau = f32(j - sg.j_start) * P.half_h + sg.tau_start;
+        var w = 1.0;
+        var dw = 0.0;
+        if TAPER && sg.taper > 0.0 {
+            // distance to the nearer end (s), each from its own end so that it stays exact
+            let to_end = f32(sg.j_end - j) * P.half_h + sg.tau_end;
+            let rising = tau < sg.taper;
+            if rising || to_end < sg.taper {
+                let edge = select(to_end, tau, rising);
+                let tc = sincos_turns(u32(max(edge, 0.0) * sg.taper_turns));
+                w = 0.5 * (1.0 - tc.y);
+                dw = select(-sg.taper_slope, sg.taper_slope, rising) * tc.x;
             }
-            let f = sg.start_frequency + sg.rate * tau;
-            z = z + sg.amplitude * w * sc.x;
-            v = v + sg.amplitude * (dw * sc.x + w * (TAU * f) * sc.y);
         }
+        let f = sg.start_frequency + sg.rate * tau;
+        z = z + sg.amplitude * w * sc.x;
+        v = v + sg.amplitude * (dw * sc.x + w * (TAU * f) * sc.y);
     }
+    return vec2<f32>(z, v);
+}
+
+// Adds the random-road harmonics Σ A_i sin θ_i, Σ A_i ω_i cos θ_i at half step j to zv.
+fn harmonics_road(j: u32, zv: vec2<f32>) -> vec2<f32> {
+    var z = zv.x;
+    var v = zv.y;
     for (var i = 0u; i < P.harmonic_count; i++) {
         let hm = road_harmonics[P.harmonic_first + i];
         let sc = sincos_turns(phase_at(j, hm.inc_hi, hm.inc_lo, hm.phase_hi, hm.phase_lo));
@@ -407,9 +433,9 @@ fn observe(n: u32, y: Y, road: vec2<f32>) {
     let f = forces(y, road);
     let defl = y.zu - y.zs;
     let vals = array<f32, 8>(road.x, y.zs, y.zu, f.acc_s, f.acc_u, defl, f.tire, f.damper);
-    let lifted = (P.flags & F_LIFT_OFF) != 0u && f.tire <= -P.wheel_load;
+    let lifted = has(F_LIFT_OFF) && f.tire <= -P.wheel_load;
     let bump = defl > P.bump_gap || defl > P.hard_compression;
-    if (P.flags & F_RECORD) != 0u && n_samples < chunk.rec_capacity {
+    if has(F_RECORD) && n_samples < chunk.rec_capacity {
         let o = (P.record_slot * chunk.rec_capacity + n_samples) * REC_WORDS;
         for (var c = 0u; c < 8u; c++) {
             rec[o + c] = bitcast<u32>(vals[c]);
@@ -426,7 +452,7 @@ fn observe(n: u32, y: Y, road: vec2<f32>) {
         st_sum[c] = st_sum[c] + x;
         st_sq[c] = st_sq[c] + x * x;
     }
-    if (P.flags & F_HARMONIC) != 0u {
+    if has(F_HARMONIC) {
         // basis 1, cos kθ, sin kθ at θ = 2π f n dt, by angle addition from the exact phase
         let sc1 = sincos_turns(phase_at(n, P.fit_inc_hi, P.fit_inc_lo, 0u, 0u));
         add_proj(0u, 1.0, vals);
@@ -440,7 +466,7 @@ fn observe(n: u32, y: Y, road: vec2<f32>) {
             ck = cn;
         }
     }
-    if (P.flags & F_HISTOGRAM) != 0u {
+    if has(F_HISTOGRAM) {
         let o = V * chunk.hist_stride;
         if defl < P.hist_lo {
             hist[o] = hist[o] + 1u;
@@ -451,6 +477,34 @@ fn observe(n: u32, y: Y, road: vec2<f32>) {
             hist[o + 2u + b] = hist[o + 2u + b] + 1u;
         }
     }
+}
+
+// Segment i of this variant (a zero segment beyond its count: never evaluated).
+fn load_segment(i: u32) -> Segment {
+    var sg: Segment;
+    if i < P.segment_count {
+        sg = segments[P.segment_first + i];
+    }
+    return sg;
+}
+
+// Phase of segment i at the start of the chunk: from the segment on the first chunk, else from
+// the saved state.
+fn load_phase(i: u32, sg: Segment, st: State) -> Phase {
+    if chunk.first != 0u {
+        return Phase(sg.phase_hi, sg.phase_lo, sg.d2, sg.d1, sg.d0);
+    }
+    let o = i * SEG_WORDS;
+    return Phase(st.seg[o], st.seg[o + 1u], st.seg[o + 2u], st.seg[o + 3u], st.seg[o + 4u]);
+}
+
+fn save_phase(st: ptr<function, State>, i: u32, ph: Phase) {
+    let o = i * SEG_WORDS;
+    (*st).seg[o] = ph.hi;
+    (*st).seg[o + 1u] = ph.lo;
+    (*st).seg[o + 2u] = ph.d2;
+    (*st).seg[o + 3u] = ph.d1;
+    (*st).seg[o + 4u] = ph.d0;
 }
 
 // ---- kernel ----
@@ -470,19 +524,20 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
         st.zu = 0.0;
         st.vu = 0.0;
         st.fh = 0.0;
-        st.u = select(0.0, P.control_initial, (P.flags & F_CONTROL) != 0u);
+        st.u = select(0.0, P.control_initial, has(F_CONTROL));
         st.steps_done = 0u;
         st.status = 0u;
     }
-    for (var i = 0u; i < P.segment_count; i++) {
-        if chunk.first != 0u {
-            let sg = segments[P.segment_first + i];
-            seg_state[i] = Phase(sg.phase_hi, sg.phase_lo, sg.d2, sg.d1, sg.d0);
-        } else {
-            let o = i * SEG_WORDS;
-            seg_state[i] = Phase(st.seg[o], st.seg[o + 1u], st.seg[o + 2u], st.seg[o + 3u], st.seg[o + 4u]);
-        }
-    }
+    // up to MAX_SEGMENTS segments, each in its own variables (no indexed array in the loop)
+    let nseg = P.segment_count;
+    let g0 = load_segment(0u);
+    let g1 = load_segment(1u);
+    let g2 = load_segment(2u);
+    let g3 = load_segment(3u);
+    var h0 = load_phase(0u, g0, st);
+    var h1 = load_phase(1u, g1, st);
+    var h2 = load_phase(2u, g2, st);
+    var h3 = load_phase(3u, g3, st);
     n_samples = 0u;
     n_lifted = 0u;
     n_bump = 0u;
@@ -492,13 +547,28 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
         st_sum[c] = 0.0;
         st_sq[c] = 0.0;
     }
-    for (var i = 0u; i < NB * CH; i++) {
-        proj[i] = 0.0;
+    // by rows of 8, so that the compiler unrolls the loop and every index into proj is a
+    // constant (a dynamically indexed private array lives in slow scratch memory on llvmpipe)
+    for (var r = 0u; r < NB; r++) {
+        let o = r * CH;
+        proj[o] = 0.0;
+        proj[o + 1u] = 0.0;
+        proj[o + 2u] = 0.0;
+        proj[o + 3u] = 0.0;
+        proj[o + 4u] = 0.0;
+        proj[o + 5u] = 0.0;
+        proj[o + 6u] = 0.0;
+        proj[o + 7u] = 0.0;
     }
     var y = Y(st.zs, st.vs, st.zu, st.vu, st.fh, st.u);
     var road = vec2<f32>(st.road_z, st.road_v);
     if chunk.first != 0u {
-        road = road_at(0u);
+        var zv = vec2<f32>(0.0, 0.0);
+        if SEGMENTS > 0u && nseg > 0u { zv = seg_road(0u, g0, h0, zv); }
+        if SEGMENTS > 1u && nseg > 1u { zv = seg_road(0u, g1, h1, zv); }
+        if SEGMENTS > 2u && nseg > 2u { zv = seg_road(0u, g2, h2, zv); }
+        if SEGMENTS > 3u && nseg > 3u { zv = seg_road(0u, g3, h3, zv); }
+        road = harmonics_road(0u, zv);
         if P.sample_start == 0u {
             observe(0u, y, road);
         }
@@ -506,24 +576,57 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     var n = st.steps_done;
     var status = st.status;
     let end = min(chunk.step_end, P.steps);
+    // the first output step after n: sample_start, then every decimation-th step (a counter
+    // instead of a remainder per step)
+    let m0 = n + 1u;
+    var next = P.sample_start;
+    if m0 > P.sample_start {
+        let r = (m0 - P.sample_start) % P.decimation;
+        next = m0 + select(P.decimation - r, 0u, r == 0u);
+    }
+    // steps in runs up to the next output sample, so that a SIMD driver (llvmpipe, which runs
+    // both sides of every branch) evaluates the observers once per sample, not once per step
     loop {
         if n >= end || status != 0u {
             break;
         }
-        let j = 2u * n;
-        advance_segments(j);
-        let r1 = road_at(j + 1u);
-        advance_segments(j + 1u);
-        let r2 = road_at(j + 2u);
-        y = rk4(j, y, road, r1, r2);
-        road = r2;
-        n = n + 1u;
-        if !healthy(y) {
-            status = 1u;
-            break;
+        let stop = min(end, next);
+        loop {
+            if n >= stop {
+                break;
+            }
+            let j = 2u * n;
+            if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j, g0, h0); }
+            if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j, g1, h1); }
+            if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j, g2, h2); }
+            if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j, g3, h3); }
+            var zv = vec2<f32>(0.0, 0.0);
+            if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 1u, g0, h0, zv); }
+            if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 1u, g1, h1, zv); }
+            if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 1u, g2, h2, zv); }
+            if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 1u, g3, h3, zv); }
+            let r1 = harmonics_road(j + 1u, zv);
+            if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j + 1u, g0, h0); }
+            if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j + 1u, g1, h1); }
+            if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j + 1u, g2, h2); }
+            if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j + 1u, g3, h3); }
+            zv = vec2<f32>(0.0, 0.0);
+            if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 2u, g0, h0, zv); }
+            if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 2u, g1, h1, zv); }
+            if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 2u, g2, h2, zv); }
+            if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 2u, g3, h3, zv); }
+            let r2 = harmonics_road(j + 2u, zv);
+            y = rk4(j, y, road, r1, r2);
+            road = r2;
+            n = n + 1u;
+            if !healthy(y) {
+                status = 1u;
+                break;
+            }
         }
-        if n >= P.sample_start && (n - P.sample_start) % P.decimation == 0u {
+        if status == 0u && n == next {
             observe(n, y, road);
+            next = next + P.decimation;
         }
     }
     st.zs = y.zs;
@@ -536,14 +639,10 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     st.road_v = road.y;
     st.steps_done = n;
     st.status = status;
-    for (var i = 0u; i < P.segment_count; i++) {
-        let o = i * SEG_WORDS;
-        st.seg[o] = seg_state[i].hi;
-        st.seg[o + 1u] = seg_state[i].lo;
-        st.seg[o + 2u] = seg_state[i].d2;
-        st.seg[o + 3u] = seg_state[i].d1;
-        st.seg[o + 4u] = seg_state[i].d0;
-    }
+    if SEGMENTS > 0u && nseg > 0u { save_phase(&st, 0u, h0); }
+    if SEGMENTS > 1u && nseg > 1u { save_phase(&st, 1u, h1); }
+    if SEGMENTS > 2u && nseg > 2u { save_phase(&st, 2u, h2); }
+    if SEGMENTS > 3u && nseg > 3u { save_phase(&st, 3u, h3); }
     states[v] = st;
     let a = v * chunk.acc_stride;
     acc[a] = n;
@@ -558,9 +657,18 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
         acc[o + 2u] = bitcast<u32>(st_sum[c]);
         acc[o + 3u] = bitcast<u32>(st_sq[c]);
     }
-    if (P.flags & F_HARMONIC) != 0u {
-        for (var i = 0u; i < NB * CH; i++) {
-            acc[a + ACC_HEAD + i] = bitcast<u32>(proj[i]);
+    if has(F_HARMONIC) {
+        for (var r = 0u; r < NB; r++) {
+            let o = r * CH;
+            let b = a + ACC_HEAD + o;
+            acc[b] = bitcast<u32>(proj[o]);
+            acc[b + 1u] = bitcast<u32>(proj[o + 1u]);
+            acc[b + 2u] = bitcast<u32>(proj[o + 2u]);
+            acc[b + 3u] = bitcast<u32>(proj[o + 3u]);
+            acc[b + 4u] = bitcast<u32>(proj[o + 4u]);
+            acc[b + 5u] = bitcast<u32>(proj[o + 5u]);
+            acc[b + 6u] = bitcast<u32>(proj[o + 6u]);
+            acc[b + 7u] = bitcast<u32>(proj[o + 7u]);
         }
     }
 }

@@ -93,8 +93,12 @@ fn a_dispatch_cut_short_by_the_driver_is_an_error_not_a_result() {
         );
         return;
     }
-    let js = jobs(&default_small(1, 2), &[]);
-    // 70,000 steps in one dispatch: beyond llvmpipe's 65,535 loop iterations per invocation
+    let mut js = jobs(&default_small(1, 2), &[]);
+    // 80,000 steps, 70,000 of them in one dispatch: beyond llvmpipe's 65,535 loop iterations
+    // per invocation even for a kernel whose step loop is its only loop
+    for j in &mut js {
+        j.steps = j.steps.max(80_000);
+    }
     let long = GpuEngine::with_options(GpuOptions {
         steps_per_dispatch: Some(70_000),
         ..Default::default()
