@@ -70,12 +70,14 @@ pub fn select(choice: EngineChoice, precision: Precision) -> Result<(Box<dyn Eng
             Ok((Box::new(g), n))
         }
         EngineChoice::Auto => match GpuEngine::new() {
-            // A software rasterizer (llvmpipe/lavapipe) runs the shader on the CPU, slower than
-            // the CPU engine itself: auto does not pick it; --engine gpu still does.
+            // A software rasterizer (llvmpipe/lavapipe) runs the f32 shader on the same cores as
+            // the CPU engine: auto keeps the CPU engine (and the sweep's precision) there;
+            // --engine gpu picks it (on the bilinear bench map it ran 4x faster than the scalar
+            // CPU engine, in f32).
             Ok(g) if g.adapter().device_type.eq_ignore_ascii_case("cpu") => {
                 let c = cpu(precision);
                 let n = format!(
-                    "engine: {} (--engine auto: the only adapter, {}, is a software rasterizer; the CPU engine is faster; --engine gpu forces it)",
+                    "engine: {} (--engine auto: the only adapter, {}, is a software rasterizer on these same CPU cores; auto keeps the CPU engine and the sweep's precision; --engine gpu runs the f32 shader on it)",
                     c.name(),
                     g.adapter().name
                 );
