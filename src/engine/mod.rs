@@ -2,6 +2,7 @@
 //! batch of variants, in f64 (the reference) or f32 (mirroring the GPU), feeding each output
 //! sample to the variant's observers as it is produced: no time history is kept unless asked.
 
+pub mod block;
 pub mod cpu;
 pub mod job;
 pub mod rk4;

@@ -1,0 +1,1152 @@
+//! SIMD registers for the kernel: one trait, [`Simd`], implemented with explicit intrinsics
+//! for AVX-512 (`zmm`, 8 f64 / 16 f32 lanes) and AVX2 + FMA (`ymm`, 4 / 8), a scalar fallback
+//! for every other target, and [`X2`], which pairs two registers so that two independent lane
+//! chunks are interleaved instruction by instruction.
+//!
+//! Explicit intrinsics rather than element loops: with loops, LLVM's SLP vectorizer repacks the
+//! unrolled scalar code as it sees fit (blends, extracts, a few scalar lanes), which in this
+//! kernel cost a third of the throughput.
+//!
+//! `max`/`min` are the x86 forms `a > b ? a : b` / `a < b ? a : b` (one `vmaxpd`/`vminpd`); with
+//! a NaN in `a` they return `b`, which is what `f64::max`/`min` return as well whenever only `a`
+//! can be NaN (every use clamps a state-dependent value against a parameter).
+//!
+//! **Safety.** The AVX impls call target-feature intrinsics. They are only instantiated by the
+//! engine inside functions compiled with those features, which it calls only after checking
+//! the CPU ([`super::isa::Isa::supported`]); the types are private to the block engine.
+
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// The float types the block engine integrates in.
+pub trait Real:
+    Copy
+    + Default
+    + PartialOrd
+    + Send
+    + Sync
+    + std::fmt::Debug
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+    /// +∞.
+    const INFINITY: Self;
+    /// `|x|` beyond which `tanh x` is 1 in this type.
+    const TANH_CLAMP: Self;
+    /// `log2 e`.
+    const LOG2E: Self;
+    /// `ln 2`, leading part (exact in a few bits short of the mantissa).
+    const LN2_HI: Self;
+    /// `ln 2 - LN2_HI`.
+    const LN2_LO: Self;
+    /// Taylor coefficients of `exp r` from the highest degree down to `1, 1`.
+    const EXP_POLY: &'static [Self];
+    /// Rounds an f64 to this type (the `as` conversion: to nearest).
+    fn from_f64(x: f64) -> Self;
+    /// Widens to f64 (exact).
+    fn to_f64(self) -> f64;
+    /// `self · a + b`, rounded once.
+    fn mul_add(self, a: Self, b: Self) -> Self;
+    /// `|self|`.
+    fn abs(self) -> Self;
+    /// Finite (not NaN, not ±∞).
+    fn is_finite(self) -> bool;
+    /// Nearest integer, ties to even.
+    fn round_even(self) -> Self;
+    /// `self · 2^k` for an integer-valued `k` that keeps the result normal.
+    fn scale2(self, k: Self) -> Self;
+    /// `|self|` with the sign of `s`.
+    fn copysign(self, s: Self) -> Self;
+    /// Lanes `u W ..` of `a`, widened to an f64 register of `D`.
+    fn widen<D: Simd<E = f64>, const N: usize>(a: &[Self; N], u: usize) -> Vx<D>;
+}
+
+impl Real for f64 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    const INFINITY: Self = f64::INFINITY;
+    // tanh(20) = 1 - 8.5e-18: 1 to f64 precision
+    const TANH_CLAMP: Self = 20.0;
+    const LOG2E: Self = std::f64::consts::LOG2_E;
+    const LN2_HI: Self = 6.931_471_803_691_238_164_90e-1;
+    const LN2_LO: Self = 1.908_214_929_270_587_700_02e-10;
+    // 1/13!, …, 1/2!, 1, 1: truncation below 5e-18 relative on |r| <= ln2/2
+    const EXP_POLY: &'static [Self] = &[
+        1.0 / 6227020800.0,
+        1.0 / 479001600.0,
+        1.0 / 39916800.0,
+        1.0 / 3628800.0,
+        1.0 / 362880.0,
+        1.0 / 40320.0,
+        1.0 / 5040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+        1.0,
+    ];
+    #[inline(always)]
+    fn from_f64(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        f64::mul_add(self, a, b)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        f64::is_finite(self)
+    }
+    #[inline(always)]
+    fn round_even(self) -> Self {
+        f64::round_ties_even(self)
+    }
+    #[inline(always)]
+    fn scale2(self, k: Self) -> Self {
+        f64::from_bits((self.to_bits() as i64).wrapping_add((k as i64) << 52) as u64)
+    }
+    #[inline(always)]
+    fn copysign(self, s: Self) -> Self {
+        f64::copysign(self, s)
+    }
+    #[inline(always)]
+    fn widen<D: Simd<E = f64>, const N: usize>(a: &[f64; N], u: usize) -> Vx<D> {
+        Vx::load(a, u)
+    }
+}
+
+impl Real for f32 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    const INFINITY: Self = f32::INFINITY;
+    const TANH_CLAMP: Self = 9.0;
+    const LOG2E: Self = std::f32::consts::LOG2_E;
+    const LN2_HI: Self = 0.693_145_75;
+    const LN2_LO: Self = 1.428_606_8e-6;
+    const EXP_POLY: &'static [Self] = &[
+        1.0 / 40320.0,
+        1.0 / 5040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+        1.0,
+    ];
+    #[inline(always)]
+    fn from_f64(x: f64) -> Self {
+        x as f32
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        f32::mul_add(self, a, b)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f32::abs(self)
+    }
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        f32::is_finite(self)
+    }
+    #[inline(always)]
+    fn round_even(self) -> Self {
+        f32::round_ties_even(self)
+    }
+    #[inline(always)]
+    fn scale2(self, k: Self) -> Self {
+        f32::from_bits((self.to_bits() as i32).wrapping_add((k as i32) << 23) as u32)
+    }
+    #[inline(always)]
+    fn copysign(self, s: Self) -> Self {
+        f32::copysign(self, s)
+    }
+    #[inline(always)]
+    fn widen<D: Simd<E = f64>, const N: usize>(a: &[f32; N], u: usize) -> Vx<D> {
+        assert!(u < N / D::W);
+        // SAFETY: (u + 1) W <= N.
+        Vx(unsafe { D::load_f32_ptr(a.as_ptr().add(u * D::W)) })
+    }
+}
+
+/// A SIMD register of `W` lanes of `E`, and the operations the kernel needs.
+pub trait Simd: Copy + Send + Sync + 'static {
+    /// Lane type.
+    type E: Real;
+    /// The register.
+    type R: Copy;
+    /// A per-lane condition.
+    type K: Copy;
+    /// Lanes.
+    const W: usize;
+    /// `mad` is one fused instruction.
+    const FMA: bool;
+
+    /// `W` lanes from `p`.
+    ///
+    /// # Safety
+    /// `p .. p + W` must be readable.
+    unsafe fn load_ptr(p: *const Self::E) -> Self::R;
+    /// Stores `W` lanes at `p`.
+    ///
+    /// # Safety
+    /// `p .. p + W` must be writable.
+    unsafe fn store_ptr(p: *mut Self::E, v: Self::R);
+    /// Lanes of `p .. p + W` that are non-zero.
+    ///
+    /// # Safety
+    /// `p .. p + W` must be readable.
+    unsafe fn kload_ptr(p: *const u64) -> Self::K;
+    /// Every lane `x`.
+    fn splat(x: Self::E) -> Self::R;
+    /// `a + b`.
+    fn add(a: Self::R, b: Self::R) -> Self::R;
+    /// `a - b`.
+    fn sub(a: Self::R, b: Self::R) -> Self::R;
+    /// `a · b`.
+    fn mul(a: Self::R, b: Self::R) -> Self::R;
+    /// `a / b`.
+    fn div(a: Self::R, b: Self::R) -> Self::R;
+    /// `a · b + c` (one rounding where [`Simd::FMA`]).
+    fn mad(a: Self::R, b: Self::R, c: Self::R) -> Self::R;
+    /// `a > b ? a : b`.
+    fn max(a: Self::R, b: Self::R) -> Self::R;
+    /// `a < b ? a : b`.
+    fn min(a: Self::R, b: Self::R) -> Self::R;
+    /// `|a|`.
+    fn abs(a: Self::R) -> Self::R;
+    /// `-a`.
+    fn neg(a: Self::R) -> Self::R;
+    /// `|a|` with the sign of `s`.
+    fn copysign(a: Self::R, s: Self::R) -> Self::R;
+    /// Nearest integer, ties to even.
+    fn round(a: Self::R) -> Self::R;
+    /// `a · 2^k`, `k` integer-valued, the result normal.
+    fn scale2(a: Self::R, k: Self::R) -> Self::R;
+    /// `a <= b`.
+    fn le(a: Self::R, b: Self::R) -> Self::K;
+    /// `a > b`.
+    fn gt(a: Self::R, b: Self::R) -> Self::K;
+    /// `k ? a : b`.
+    fn select(k: Self::K, a: Self::R, b: Self::R) -> Self::R;
+    /// Every lane set.
+    fn ktrue() -> Self::K;
+    /// Lane `i` of `k` as bit `i`.
+    fn kbits(k: Self::K) -> u64;
+    /// `a && b`.
+    fn kand(a: Self::K, b: Self::K) -> Self::K;
+    /// `max(|a|, |b|)`.
+    #[inline(always)]
+    fn absmax(a: Self::R, b: Self::R) -> Self::R {
+        Self::max(Self::abs(a), Self::abs(b))
+    }
+    /// `W` f32 lanes from `p`, widened (f64 registers only).
+    ///
+    /// # Safety
+    /// `p .. p + W` must be readable.
+    unsafe fn load_f32_ptr(p: *const f32) -> Self::R {
+        let _ = p;
+        unimplemented!("widening loads exist for f64 registers only")
+    }
+
+    /// Lanes `u W .. (u + 1) W` of `a`.
+    #[inline(always)]
+    fn load<const N: usize>(a: &[Self::E; N], u: usize) -> Self::R {
+        assert!(u < N / Self::W);
+        // SAFETY: (u + 1) W <= N.
+        unsafe { Self::load_ptr(a.as_ptr().add(u * Self::W)) }
+    }
+    /// Stores into lanes `u W .. (u + 1) W` of `a`.
+    #[inline(always)]
+    fn store<const N: usize>(a: &mut [Self::E; N], u: usize, v: Self::R) {
+        assert!(u < N / Self::W);
+        // SAFETY: (u + 1) W <= N.
+        unsafe { Self::store_ptr(a.as_mut_ptr().add(u * Self::W), v) }
+    }
+    /// Lanes `u W .. (u + 1) W` of `a` that are non-zero.
+    #[inline(always)]
+    fn kload<const N: usize>(a: &[u64; N], u: usize) -> Self::K {
+        assert!(u < N / Self::W);
+        // SAFETY: (u + 1) W <= N.
+        unsafe { Self::kload_ptr(a.as_ptr().add(u * Self::W)) }
+    }
+}
+
+/// A register of `S` with arithmetic operators.
+#[derive(Clone, Copy)]
+pub struct Vx<S: Simd>(pub S::R);
+
+impl<S: Simd> Vx<S> {
+    /// Every lane `x`.
+    #[inline(always)]
+    pub fn splat(x: S::E) -> Self {
+        Vx(S::splat(x))
+    }
+    /// Lanes `u W ..` of `a`.
+    #[inline(always)]
+    pub fn load<const N: usize>(a: &[S::E; N], u: usize) -> Self {
+        Vx(S::load(a, u))
+    }
+    /// Stores into lanes `u W ..` of `a`.
+    #[inline(always)]
+    pub fn store<const N: usize>(self, a: &mut [S::E; N], u: usize) {
+        S::store(a, u, self.0)
+    }
+    /// `self · a + b`.
+    #[inline(always)]
+    pub fn mad(self, a: Self, b: Self) -> Self {
+        Vx(S::mad(self.0, a.0, b.0))
+    }
+    /// `self > o ? self : o`.
+    #[inline(always)]
+    pub fn max(self, o: Self) -> Self {
+        Vx(S::max(self.0, o.0))
+    }
+    /// `self < o ? self : o`.
+    #[inline(always)]
+    pub fn min(self, o: Self) -> Self {
+        Vx(S::min(self.0, o.0))
+    }
+    /// `|self|`.
+    #[inline(always)]
+    pub fn abs(self) -> Self {
+        Vx(S::abs(self.0))
+    }
+    /// `self / o`.
+    #[inline(always)]
+    pub fn div(self, o: Self) -> Self {
+        Vx(S::div(self.0, o.0))
+    }
+    /// `self <= o`.
+    #[inline(always)]
+    pub fn le(self, o: Self) -> S::K {
+        S::le(self.0, o.0)
+    }
+    /// `self > o`.
+    #[inline(always)]
+    pub fn gt(self, o: Self) -> S::K {
+        S::gt(self.0, o.0)
+    }
+    /// `k ? a : b`.
+    #[inline(always)]
+    pub fn select(k: S::K, a: Self, b: Self) -> Self {
+        Vx(S::select(k, a.0, b.0))
+    }
+
+    /// `tanh` per lane, branch-free: `tanh x = sign(x) (1 - e) / (1 + e)`, `e = exp(-2|x|)`
+    /// with `|x|` clamped where `tanh` is 1 to the lane type's precision; `exp y` is
+    /// `2^k exp(r)`, `k = round(y / ln 2)`, `r = y - k ln 2` (Cody-Waite, two-part `ln 2`),
+    /// `exp r` by its Taylor polynomial (f64: degree 13, truncation below 5e-18), `2^k` by
+    /// exponent scaling. Absolute error a few 1e-17 in f64 (a few 1e-8 in f32): the friction
+    /// force `F_c tanh(v / v_ε)` is as exact as the scalar reference's libm `tanh`.
+    #[inline(always)]
+    pub fn tanh(self) -> Self {
+        let e = S::E::ONE;
+        let a = self.abs().min(Vx::splat(S::E::TANH_CLAMP));
+        let y = a * Vx::splat(-(e + e));
+        let kf = Vx::<S>(S::round((y * Vx::splat(S::E::LOG2E)).0));
+        let r = kf.mad(Vx::splat(-S::E::LN2_HI), y);
+        let r = kf.mad(Vx::splat(-S::E::LN2_LO), r);
+        let c = S::E::EXP_POLY;
+        let mut p = Vx::splat(c[0]);
+        for &ck in &c[1..] {
+            p = p.mad(r, Vx::splat(ck));
+        }
+        let ex = Vx::<S>(S::scale2(p.0, kf.0));
+        let one = Vx::splat(e);
+        let th = (one - ex).div(one + ex);
+        Vx(S::copysign(th.0, self.0))
+    }
+}
+
+impl<S: Simd> Add for Vx<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Vx(S::add(self.0, o.0))
+    }
+}
+impl<S: Simd> Sub for Vx<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Vx(S::sub(self.0, o.0))
+    }
+}
+impl<S: Simd> Mul for Vx<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Vx(S::mul(self.0, o.0))
+    }
+}
+impl<S: Simd> Neg for Vx<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Vx(S::neg(self.0))
+    }
+}
+
+/// One lane: the portable fallback (and the reference for the SIMD impls' semantics).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Scalar<E>(std::marker::PhantomData<E>);
+
+#[cfg(target_arch = "aarch64")]
+const SCALAR_FMA: bool = true;
+#[cfg(not(target_arch = "aarch64"))]
+const SCALAR_FMA: bool = false;
+
+impl<E: Real> Simd for Scalar<E> {
+    type E = E;
+    type R = E;
+    type K = bool;
+    const W: usize = 1;
+    const FMA: bool = SCALAR_FMA;
+    #[inline(always)]
+    unsafe fn load_ptr(p: *const E) -> E {
+        *p
+    }
+    #[inline(always)]
+    unsafe fn store_ptr(p: *mut E, v: E) {
+        *p = v
+    }
+    #[inline(always)]
+    unsafe fn kload_ptr(p: *const u64) -> bool {
+        *p != 0
+    }
+    #[inline(always)]
+    fn splat(x: E) -> E {
+        x
+    }
+    #[inline(always)]
+    fn add(a: E, b: E) -> E {
+        a + b
+    }
+    #[inline(always)]
+    fn sub(a: E, b: E) -> E {
+        a - b
+    }
+    #[inline(always)]
+    fn mul(a: E, b: E) -> E {
+        a * b
+    }
+    #[inline(always)]
+    fn div(a: E, b: E) -> E {
+        a / b
+    }
+    #[inline(always)]
+    fn mad(a: E, b: E, c: E) -> E {
+        if SCALAR_FMA {
+            a.mul_add(b, c)
+        } else {
+            a * b + c
+        }
+    }
+    #[inline(always)]
+    fn max(a: E, b: E) -> E {
+        if a > b {
+            a
+        } else {
+            b
+        }
+    }
+    #[inline(always)]
+    fn min(a: E, b: E) -> E {
+        if a < b {
+            a
+        } else {
+            b
+        }
+    }
+    #[inline(always)]
+    fn abs(a: E) -> E {
+        a.abs()
+    }
+    #[inline(always)]
+    fn neg(a: E) -> E {
+        -a
+    }
+    #[inline(always)]
+    fn copysign(a: E, s: E) -> E {
+        a.copysign(s)
+    }
+    #[inline(always)]
+    fn round(a: E) -> E {
+        a.round_even()
+    }
+    #[inline(always)]
+    fn scale2(a: E, k: E) -> E {
+        a.scale2(k)
+    }
+    #[inline(always)]
+    fn le(a: E, b: E) -> bool {
+        a <= b
+    }
+    #[inline(always)]
+    fn gt(a: E, b: E) -> bool {
+        a > b
+    }
+    #[inline(always)]
+    fn select(k: bool, a: E, b: E) -> E {
+        if k {
+            a
+        } else {
+            b
+        }
+    }
+    #[inline(always)]
+    fn ktrue() -> bool {
+        true
+    }
+    #[inline(always)]
+    fn kbits(k: bool) -> u64 {
+        k as u64
+    }
+    #[inline(always)]
+    fn kand(a: bool, b: bool) -> bool {
+        a & b
+    }
+    #[inline(always)]
+    unsafe fn load_f32_ptr(p: *const f32) -> E {
+        E::from_f64(*p as f64)
+    }
+}
+
+/// Two registers of `S` as one of `2 W` lanes: every operation is issued for both halves
+/// back to back, so two independent chunks of lanes are in flight in one instruction stream.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct X2<S>(std::marker::PhantomData<S>);
+
+macro_rules! pair {
+    ($f:ident($($a:ident),*)) => {
+        #[inline(always)]
+        fn $f($($a: Self::R),*) -> Self::R {
+            (S::$f($($a.0),*), S::$f($($a.1),*))
+        }
+    };
+}
+
+impl<S: Simd> Simd for X2<S> {
+    type E = S::E;
+    type R = (S::R, S::R);
+    type K = (S::K, S::K);
+    const W: usize = 2 * S::W;
+    const FMA: bool = S::FMA;
+    #[inline(always)]
+    unsafe fn load_ptr(p: *const S::E) -> Self::R {
+        (S::load_ptr(p), S::load_ptr(p.add(S::W)))
+    }
+    #[inline(always)]
+    unsafe fn store_ptr(p: *mut S::E, v: Self::R) {
+        S::store_ptr(p, v.0);
+        S::store_ptr(p.add(S::W), v.1);
+    }
+    #[inline(always)]
+    unsafe fn kload_ptr(p: *const u64) -> Self::K {
+        (S::kload_ptr(p), S::kload_ptr(p.add(S::W)))
+    }
+    #[inline(always)]
+    fn splat(x: S::E) -> Self::R {
+        let r = S::splat(x);
+        (r, r)
+    }
+    pair!(add(a, b));
+    pair!(sub(a, b));
+    pair!(mul(a, b));
+    pair!(div(a, b));
+    pair!(mad(a, b, c));
+    pair!(max(a, b));
+    pair!(min(a, b));
+    pair!(abs(a));
+    pair!(neg(a));
+    pair!(copysign(a, s));
+    pair!(round(a));
+    pair!(scale2(a, k));
+    #[inline(always)]
+    fn le(a: Self::R, b: Self::R) -> Self::K {
+        (S::le(a.0, b.0), S::le(a.1, b.1))
+    }
+    #[inline(always)]
+    fn gt(a: Self::R, b: Self::R) -> Self::K {
+        (S::gt(a.0, b.0), S::gt(a.1, b.1))
+    }
+    #[inline(always)]
+    fn select(k: Self::K, a: Self::R, b: Self::R) -> Self::R {
+        (S::select(k.0, a.0, b.0), S::select(k.1, a.1, b.1))
+    }
+    #[inline(always)]
+    fn ktrue() -> Self::K {
+        (S::ktrue(), S::ktrue())
+    }
+    #[inline(always)]
+    fn kbits(k: Self::K) -> u64 {
+        S::kbits(k.0) | (S::kbits(k.1) << S::W)
+    }
+    #[inline(always)]
+    fn kand(a: Self::K, b: Self::K) -> Self::K {
+        (S::kand(a.0, b.0), S::kand(a.1, b.1))
+    }
+    pair!(absmax(a, b));
+    #[inline(always)]
+    unsafe fn load_f32_ptr(p: *const f32) -> Self::R {
+        (S::load_f32_ptr(p), S::load_f32_ptr(p.add(S::W)))
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub use x86::{Avx2D, Avx2S, Avx512D, Avx512S};
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    //! The AVX-512 and AVX2 registers (see the module docs for the safety argument: every
+    //! intrinsic here runs only on a CPU that has it).
+    #![allow(clippy::undocumented_unsafe_blocks)]
+    use super::Simd;
+    use std::arch::x86_64::*;
+
+    /// AVX-512 (F, DQ), 8 f64 lanes.
+    #[derive(Clone, Copy, Debug, Default)]
+    pub struct Avx512D;
+    /// AVX-512 (F, DQ), 16 f32 lanes.
+    #[derive(Clone, Copy, Debug, Default)]
+    pub struct Avx512S;
+    /// AVX2 + FMA, 4 f64 lanes.
+    #[derive(Clone, Copy, Debug, Default)]
+    pub struct Avx2D;
+    /// AVX2 + FMA, 8 f32 lanes.
+    #[derive(Clone, Copy, Debug, Default)]
+    pub struct Avx2S;
+
+    impl Simd for Avx512D {
+        type E = f64;
+        type R = __m512d;
+        type K = __mmask8;
+        const W: usize = 8;
+        const FMA: bool = true;
+        #[inline(always)]
+        unsafe fn load_ptr(p: *const f64) -> __m512d {
+            _mm512_loadu_pd(p)
+        }
+        #[inline(always)]
+        unsafe fn store_ptr(p: *mut f64, v: __m512d) {
+            _mm512_storeu_pd(p, v)
+        }
+        #[inline(always)]
+        unsafe fn kload_ptr(p: *const u64) -> __mmask8 {
+            let v = _mm512_loadu_si512(p as *const _);
+            _mm512_test_epi64_mask(v, v)
+        }
+        #[inline(always)]
+        fn splat(x: f64) -> __m512d {
+            unsafe { _mm512_set1_pd(x) }
+        }
+        #[inline(always)]
+        fn add(a: __m512d, b: __m512d) -> __m512d {
+            unsafe { _mm512_add_pd(a, b) }
+        }
+        #[inline(always)]
+        fn sub(a: __m512d, b: __m512d) -> __m512d {
+            unsafe { _mm512_sub_pd(a, b) }
+        }
+        #[inline(always)]
+        fn mul(a: __m512d, b: __m512d) -> __m512d {
+            unsafe { _mm512_mul_pd(a, b) }
+        }
+        #[inline(always)]
+        fn div(a: __m512d, b: __m512d) -> __m512d {
+            unsafe { _mm512_div_pd(a, b) }
+        }
+        #[inline(always)]
+        fn mad(a: __m512d, b: __m512d, c: __m512d) -> __m512d {
+            unsafe { _mm512_fmadd_pd(a, b, c) }
+        }
+        #[inline(always)]
+        fn max(a: __m512d, b: __m512d) -> __m512d {
+            unsafe { _mm512_max_pd(a, b) }
+        }
+        #[inline(always)]
+        fn min(a: __m512d, b: __m512d) -> __m512d {
+            unsafe { _mm512_min_pd(a, b) }
+        }
+        #[inline(always)]
+        fn abs(a: __m512d) -> __m512d {
+            unsafe { _mm512_abs_pd(a) }
+        }
+        #[inline(always)]
+        fn neg(a: __m512d) -> __m512d {
+            unsafe { _mm512_xor_pd(a, _mm512_set1_pd(-0.0)) }
+        }
+        #[inline(always)]
+        fn copysign(a: __m512d, s: __m512d) -> __m512d {
+            unsafe {
+                // bitwise select: sign bit from s, the rest from a
+                let m = _mm512_set1_epi64(i64::MIN);
+                _mm512_castsi512_pd(_mm512_ternarylogic_epi64::<0xCA>(
+                    m,
+                    _mm512_castpd_si512(s),
+                    _mm512_castpd_si512(a),
+                ))
+            }
+        }
+        #[inline(always)]
+        fn round(a: __m512d) -> __m512d {
+            unsafe { _mm512_roundscale_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(a) }
+        }
+        #[inline(always)]
+        fn scale2(a: __m512d, k: __m512d) -> __m512d {
+            unsafe { _mm512_scalef_pd(a, k) }
+        }
+        #[inline(always)]
+        fn le(a: __m512d, b: __m512d) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_LE_OQ>(a, b) }
+        }
+        #[inline(always)]
+        fn gt(a: __m512d, b: __m512d) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(a, b) }
+        }
+        #[inline(always)]
+        fn select(k: __mmask8, a: __m512d, b: __m512d) -> __m512d {
+            unsafe { _mm512_mask_blend_pd(k, b, a) }
+        }
+        #[inline(always)]
+        fn ktrue() -> __mmask8 {
+            0xff
+        }
+        #[inline(always)]
+        fn kbits(k: __mmask8) -> u64 {
+            k as u64
+        }
+        #[inline(always)]
+        fn kand(a: __mmask8, b: __mmask8) -> __mmask8 {
+            a & b
+        }
+        #[inline(always)]
+        fn absmax(a: __m512d, b: __m512d) -> __m512d {
+            // vrangepd, imm 0b1011: the larger magnitude, sign cleared
+            unsafe { _mm512_range_pd::<0b1011>(a, b) }
+        }
+        #[inline(always)]
+        unsafe fn load_f32_ptr(p: *const f32) -> __m512d {
+            _mm512_cvtps_pd(_mm256_loadu_ps(p))
+        }
+    }
+
+    impl Simd for Avx512S {
+        type E = f32;
+        type R = __m512;
+        type K = __mmask16;
+        const W: usize = 16;
+        const FMA: bool = true;
+        #[inline(always)]
+        unsafe fn load_ptr(p: *const f32) -> __m512 {
+            _mm512_loadu_ps(p)
+        }
+        #[inline(always)]
+        unsafe fn store_ptr(p: *mut f32, v: __m512) {
+            _mm512_storeu_ps(p, v)
+        }
+        #[inline(always)]
+        unsafe fn kload_ptr(p: *const u64) -> __mmask16 {
+            let a = _mm512_loadu_si512(p as *const _);
+            let b = _mm512_loadu_si512(p.add(8) as *const _);
+            (_mm512_test_epi64_mask(a, a) as u16) | ((_mm512_test_epi64_mask(b, b) as u16) << 8)
+        }
+        #[inline(always)]
+        fn splat(x: f32) -> __m512 {
+            unsafe { _mm512_set1_ps(x) }
+        }
+        #[inline(always)]
+        fn add(a: __m512, b: __m512) -> __m512 {
+            unsafe { _mm512_add_ps(a, b) }
+        }
+        #[inline(always)]
+        fn sub(a: __m512, b: __m512) -> __m512 {
+            unsafe { _mm512_sub_ps(a, b) }
+        }
+        #[inline(always)]
+        fn mul(a: __m512, b: __m512) -> __m512 {
+            unsafe { _mm512_mul_ps(a, b) }
+        }
+        #[inline(always)]
+        fn div(a: __m512, b: __m512) -> __m512 {
+            unsafe { _mm512_div_ps(a, b) }
+        }
+        #[inline(always)]
+        fn mad(a: __m512, b: __m512, c: __m512) -> __m512 {
+            unsafe { _mm512_fmadd_ps(a, b, c) }
+        }
+        #[inline(always)]
+        fn max(a: __m512, b: __m512) -> __m512 {
+            unsafe { _mm512_max_ps(a, b) }
+        }
+        #[inline(always)]
+        fn min(a: __m512, b: __m512) -> __m512 {
+            unsafe { _mm512_min_ps(a, b) }
+        }
+        #[inline(always)]
+        fn abs(a: __m512) -> __m512 {
+            unsafe { _mm512_abs_ps(a) }
+        }
+        #[inline(always)]
+        fn neg(a: __m512) -> __m512 {
+            unsafe { _mm512_xor_ps(a, _mm512_set1_ps(-0.0)) }
+        }
+        #[inline(always)]
+        fn copysign(a: __m512, s: __m512) -> __m512 {
+            unsafe {
+                let m = _mm512_set1_epi32(i32::MIN);
+                _mm512_castsi512_ps(_mm512_ternarylogic_epi32::<0xCA>(
+                    m,
+                    _mm512_castps_si512(s),
+                    _mm512_castps_si512(a),
+                ))
+            }
+        }
+        #[inline(always)]
+        fn round(a: __m512) -> __m512 {
+            unsafe { _mm512_roundscale_ps::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(a) }
+        }
+        #[inline(always)]
+        fn scale2(a: __m512, k: __m512) -> __m512 {
+            unsafe { _mm512_scalef_ps(a, k) }
+        }
+        #[inline(always)]
+        fn le(a: __m512, b: __m512) -> __mmask16 {
+            unsafe { _mm512_cmp_ps_mask::<_CMP_LE_OQ>(a, b) }
+        }
+        #[inline(always)]
+        fn gt(a: __m512, b: __m512) -> __mmask16 {
+            unsafe { _mm512_cmp_ps_mask::<_CMP_GT_OQ>(a, b) }
+        }
+        #[inline(always)]
+        fn select(k: __mmask16, a: __m512, b: __m512) -> __m512 {
+            unsafe { _mm512_mask_blend_ps(k, b, a) }
+        }
+        #[inline(always)]
+        fn ktrue() -> __mmask16 {
+            0xffff
+        }
+        #[inline(always)]
+        fn kbits(k: __mmask16) -> u64 {
+            k as u64
+        }
+        #[inline(always)]
+        fn kand(a: __mmask16, b: __mmask16) -> __mmask16 {
+            a & b
+        }
+    }
+
+    impl Simd for Avx2D {
+        type E = f64;
+        type R = __m256d;
+        type K = __m256d;
+        const W: usize = 4;
+        const FMA: bool = true;
+        #[inline(always)]
+        unsafe fn load_ptr(p: *const f64) -> __m256d {
+            _mm256_loadu_pd(p)
+        }
+        #[inline(always)]
+        unsafe fn store_ptr(p: *mut f64, v: __m256d) {
+            _mm256_storeu_pd(p, v)
+        }
+        #[inline(always)]
+        unsafe fn kload_ptr(p: *const u64) -> __m256d {
+            let v = _mm256_loadu_si256(p as *const _);
+            let z = _mm256_cmpeq_epi64(v, _mm256_setzero_si256());
+            _mm256_castsi256_pd(_mm256_xor_si256(z, _mm256_set1_epi64x(-1)))
+        }
+        #[inline(always)]
+        fn splat(x: f64) -> __m256d {
+            unsafe { _mm256_set1_pd(x) }
+        }
+        #[inline(always)]
+        fn add(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_add_pd(a, b) }
+        }
+        #[inline(always)]
+        fn sub(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_sub_pd(a, b) }
+        }
+        #[inline(always)]
+        fn mul(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_mul_pd(a, b) }
+        }
+        #[inline(always)]
+        fn div(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_div_pd(a, b) }
+        }
+        #[inline(always)]
+        fn mad(a: __m256d, b: __m256d, c: __m256d) -> __m256d {
+            unsafe { _mm256_fmadd_pd(a, b, c) }
+        }
+        #[inline(always)]
+        fn max(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_max_pd(a, b) }
+        }
+        #[inline(always)]
+        fn min(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_min_pd(a, b) }
+        }
+        #[inline(always)]
+        fn abs(a: __m256d) -> __m256d {
+            unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), a) }
+        }
+        #[inline(always)]
+        fn neg(a: __m256d) -> __m256d {
+            unsafe { _mm256_xor_pd(a, _mm256_set1_pd(-0.0)) }
+        }
+        #[inline(always)]
+        fn copysign(a: __m256d, s: __m256d) -> __m256d {
+            unsafe {
+                let m = _mm256_set1_pd(-0.0);
+                _mm256_or_pd(_mm256_andnot_pd(m, a), _mm256_and_pd(m, s))
+            }
+        }
+        #[inline(always)]
+        fn round(a: __m256d) -> __m256d {
+            unsafe { _mm256_round_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(a) }
+        }
+        #[inline(always)]
+        fn scale2(a: __m256d, k: __m256d) -> __m256d {
+            unsafe {
+                // k + 1.5 · 2^52 holds k in its low mantissa bits (two's complement)
+                let shift = _mm256_set1_pd(6755399441055744.0);
+                let t = _mm256_castpd_si256(_mm256_add_pd(k, shift));
+                let ki = _mm256_sub_epi64(t, _mm256_castpd_si256(shift));
+                _mm256_castsi256_pd(_mm256_add_epi64(
+                    _mm256_castpd_si256(a),
+                    _mm256_slli_epi64::<52>(ki),
+                ))
+            }
+        }
+        #[inline(always)]
+        fn le(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_cmp_pd::<_CMP_LE_OQ>(a, b) }
+        }
+        #[inline(always)]
+        fn gt(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(a, b) }
+        }
+        #[inline(always)]
+        fn select(k: __m256d, a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_blendv_pd(b, a, k) }
+        }
+        #[inline(always)]
+        fn ktrue() -> __m256d {
+            unsafe { _mm256_castsi256_pd(_mm256_set1_epi64x(-1)) }
+        }
+        #[inline(always)]
+        fn kbits(k: __m256d) -> u64 {
+            unsafe { _mm256_movemask_pd(k) as u64 }
+        }
+        #[inline(always)]
+        fn kand(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_and_pd(a, b) }
+        }
+        #[inline(always)]
+        unsafe fn load_f32_ptr(p: *const f32) -> __m256d {
+            _mm256_cvtps_pd(_mm_loadu_ps(p))
+        }
+    }
+
+    impl Simd for Avx2S {
+        type E = f32;
+        type R = __m256;
+        type K = __m256;
+        const W: usize = 8;
+        const FMA: bool = true;
+        #[inline(always)]
+        unsafe fn load_ptr(p: *const f32) -> __m256 {
+            _mm256_loadu_ps(p)
+        }
+        #[inline(always)]
+        unsafe fn store_ptr(p: *mut f32, v: __m256) {
+            _mm256_storeu_ps(p, v)
+        }
+        #[inline(always)]
+        unsafe fn kload_ptr(p: *const u64) -> __m256 {
+            let mut m = [0i32; 8];
+            for (k, x) in m.iter_mut().enumerate() {
+                *x = -((*p.add(k) != 0) as i32);
+            }
+            _mm256_castsi256_ps(_mm256_loadu_si256(m.as_ptr() as *const _))
+        }
+        #[inline(always)]
+        fn splat(x: f32) -> __m256 {
+            unsafe { _mm256_set1_ps(x) }
+        }
+        #[inline(always)]
+        fn add(a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_add_ps(a, b) }
+        }
+        #[inline(always)]
+        fn sub(a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_sub_ps(a, b) }
+        }
+        #[inline(always)]
+        fn mul(a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_mul_ps(a, b) }
+        }
+        #[inline(always)]
+        fn div(a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_div_ps(a, b) }
+        }
+        #[inline(always)]
+        fn mad(a: __m256, b: __m256, c: __m256) -> __m256 {
+            unsafe { _mm256_fmadd_ps(a, b, c) }
+        }
+        #[inline(always)]
+        fn max(a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_max_ps(a, b) }
+        }
+        #[inline(always)]
+        fn min(a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_min_ps(a, b) }
+        }
+        #[inline(always)]
+        fn abs(a: __m256) -> __m256 {
+            unsafe { _mm256_andnot_ps(_mm256_set1_ps(-0.0), a) }
+        }
+        #[inline(always)]
+        fn neg(a: __m256) -> __m256 {
+            unsafe { _mm256_xor_ps(a, _mm256_set1_ps(-0.0)) }
+        }
+        #[inline(always)]
+        fn copysign(a: __m256, s: __m256) -> __m256 {
+            unsafe {
+                let m = _mm256_set1_ps(-0.0);
+                _mm256_or_ps(_mm256_andnot_ps(m, a), _mm256_and_ps(m, s))
+            }
+        }
+        #[inline(always)]
+        fn round(a: __m256) -> __m256 {
+            unsafe { _mm256_round_ps::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(a) }
+        }
+        #[inline(always)]
+        fn scale2(a: __m256, k: __m256) -> __m256 {
+            unsafe {
+                let ki = _mm256_cvtps_epi32(k);
+                _mm256_castsi256_ps(_mm256_add_epi32(
+                    _mm256_castps_si256(a),
+                    _mm256_slli_epi32::<23>(ki),
+                ))
+            }
+        }
+        #[inline(always)]
+        fn le(a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_cmp_ps::<_CMP_LE_OQ>(a, b) }
+        }
+        #[inline(always)]
+        fn gt(a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_cmp_ps::<_CMP_GT_OQ>(a, b) }
+        }
+        #[inline(always)]
+        fn select(k: __m256, a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_blendv_ps(b, a, k) }
+        }
+        #[inline(always)]
+        fn ktrue() -> __m256 {
+            unsafe { _mm256_castsi256_ps(_mm256_set1_epi32(-1)) }
+        }
+        #[inline(always)]
+        fn kbits(k: __m256) -> u64 {
+            unsafe { _mm256_movemask_ps(k) as u64 }
+        }
+        #[inline(always)]
+        fn kand(a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_and_ps(a, b) }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tanh_error<S: Simd<E = f64>>() -> f64 {
+        let mut worst: f64 = 0.0;
+        let mut buf = [0.0f64; 16];
+        for j in -4000..=4000 {
+            let x = j as f64 * 0.006 + 1e-4;
+            for (k, b) in buf.iter_mut().enumerate() {
+                *b = x * [1.0, -1.0, 1e-3, 3.0][k % 4] * (1.0 + k as f64 * 1e-3);
+            }
+            let mut out = [0.0f64; 16];
+            for u in 0..16 / S::W {
+                Vx::<S>::load(&buf, u).tanh().store(&mut out, u);
+            }
+            for k in 0..16 {
+                worst = worst.max((out[k] - buf[k].tanh()).abs());
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn tanh_matches_libm() {
+        assert!(tanh_error::<Scalar<f64>>() < 3e-16);
+        assert!(tanh_error::<X2<Scalar<f64>>>() < 3e-16);
+        #[cfg(target_arch = "x86_64")]
+        {
+            if super::super::isa::Isa::Avx512.supported() {
+                let e = tanh_error::<Avx512D>();
+                assert!(e < 3e-16, "avx512 tanh error {e:e}");
+            }
+            if super::super::isa::Isa::Avx2.supported() {
+                let e = tanh_error::<Avx2D>();
+                assert!(e < 3e-16, "avx2 tanh error {e:e}");
+            }
+        }
+        let mut worst32: f64 = 0.0;
+        for j in -3000..=3000 {
+            let x = (j as f64 * 0.004) as f32;
+            let t = Vx::<Scalar<f32>>::splat(x).tanh().0;
+            worst32 = worst32.max((t as f64 - (x as f64).tanh()).abs());
+        }
+        assert!(worst32 < 3e-7, "f32 tanh error {worst32:e}");
+        let big = Vx::<Scalar<f64>>::splat(-1e300).tanh().0;
+        assert_eq!(big, -1.0);
+    }
+
+    #[test]
+    fn max_min_are_the_x86_forms() {
+        type S = Scalar<f64>;
+        assert_eq!(S::max(f64::NAN, 3.0), 3.0);
+        assert_eq!(S::min(f64::NAN, 3.0), 3.0);
+        assert_eq!(S::max(1.0, 0.5), 1.0);
+        #[cfg(target_arch = "x86_64")]
+        if super::super::isa::Isa::Avx512.supported() {
+            let a = [f64::NAN, 1.0, -2.0, 0.0, 5.0, -1.0, 2.0, 3.0];
+            let b = [3.0; 8];
+            let mut o = [0.0; 8];
+            Vx::<Avx512D>::load(&a, 0)
+                .max(Vx::load(&b, 0))
+                .store(&mut o, 0);
+            assert_eq!(o, [3.0, 3.0, 3.0, 3.0, 5.0, 3.0, 3.0, 3.0]);
+        }
+    }
+}

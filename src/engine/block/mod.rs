@@ -1,0 +1,436 @@
+//! The block engine: variants in lanes.
+//!
+//! Jobs are sorted into blocks of `N` lanes (32 f64 lanes with AVX-512: four `zmm` registers per
+//! quantity) that share the time step, the output decimation, the observer layout and the
+//! kernel profile; each block integrates all its lanes together with one instruction stream
+//! ([`kernel`]), the road comes from rotation recurrences instead of `sin`/`cos` calls
+//! ([`road`]), and the observers accumulate over lanes too ([`observe`]). Blocks run in
+//! parallel with rayon.
+//!
+//! The results mean what the scalar reference ([`CpuEngine`]) computes: the same equations,
+//! the same RK4, the same divergence rule and the same observer sums; they differ by rounding
+//! only (fused multiply-adds, hinge forms of tables, the road's recurrences), about 1e-15
+//! relative per step. Jobs the kernel does not model, the adjustable damper with its
+//! control and recorded histories, run on the scalar engine in the same call: never a
+//! different answer, only a slower one ([`BlockEngine::supports`]).
+
+pub mod isa;
+mod kernel;
+mod lanes;
+mod observe;
+pub mod params;
+mod road;
+
+pub use isa::Isa;
+
+use super::cpu::CpuEngine;
+use super::job::{Job, Outcome, Precision, VariantResult};
+use crate::excitation::Excitation;
+use crate::model::System;
+use isa::Target;
+use kernel::{Fixed, Lanes, State, ANCHOR_STEPS, CHECK_SUBS};
+#[cfg(target_arch = "x86_64")]
+use lanes::{Avx2D, Avx2S, Avx512D, Avx512S};
+use lanes::{Real, Scalar, Simd, Vx, X2};
+use observe::{LaneObservers, ObserverSetup};
+use params::{Params, Profile};
+use rayon::prelude::*;
+use road::{RoadGen, StepRoad};
+
+/// Multi-threaded CPU engine integrating blocks of variants in SIMD lanes.
+#[derive(Debug, Clone, Copy)]
+pub struct BlockEngine {
+    /// Float type to integrate in.
+    pub precision: Precision,
+    isa: Isa,
+}
+
+impl BlockEngine {
+    /// An engine integrating in `precision` with the best instruction set of this CPU.
+    pub fn new(precision: Precision) -> Self {
+        Self {
+            precision,
+            isa: Isa::detect(),
+        }
+    }
+
+    /// An engine on instruction set `isa`, if this CPU supports it (for tests and benchmarks).
+    pub fn with_isa(precision: Precision, isa: Isa) -> Option<Self> {
+        isa.supported().then_some(Self { precision, isa })
+    }
+
+    /// The instruction set in use.
+    pub fn isa(&self) -> Isa {
+        self.isa
+    }
+
+    /// Lanes per block.
+    pub fn lanes(&self) -> usize {
+        match (self.precision, self.isa) {
+            (Precision::F64, Isa::Avx512) => LANES_AVX512_F64,
+            (Precision::F32, Isa::Avx512) => LANES_AVX512_F32,
+            (Precision::F64, Isa::Avx2) => LANES_AVX2_F64,
+            (Precision::F32, Isa::Avx2) => LANES_AVX2_F32,
+            (Precision::F64, Isa::Portable) => LANES_PORTABLE_F64,
+            (Precision::F32, Isa::Portable) => LANES_PORTABLE_F32,
+        }
+    }
+
+    /// Whether the block kernel runs `job`; if not it runs on the scalar [`CpuEngine`].
+    pub fn supports(job: &Job) -> bool {
+        key(job).is_some()
+    }
+}
+
+/// Lanes per block, AVX-512, f64 (four registers per quantity: enough independent work to
+/// hide the latency of one RK4 stage).
+pub const LANES_AVX512_F64: usize = 72;
+/// Lanes per block, AVX-512, f32.
+pub const LANES_AVX512_F32: usize = 64;
+/// Lanes per block, AVX2, f64.
+pub const LANES_AVX2_F64: usize = 16;
+/// Lanes per block, AVX2, f32.
+pub const LANES_AVX2_F32: usize = 32;
+/// Lanes per block, portable, f64.
+pub const LANES_PORTABLE_F64: usize = 8;
+/// Lanes per block, portable, f32.
+pub const LANES_PORTABLE_F32: usize = 16;
+
+impl super::Engine for BlockEngine {
+    fn name(&self) -> String {
+        let p = match self.precision {
+            Precision::F64 => "f64",
+            Precision::F32 => "f32",
+        };
+        format!("block-{p}-{}", self.isa.name())
+    }
+
+    /// Runs a batch; results are in the order of `jobs`.
+    fn run(&self, jobs: &[Job]) -> crate::Result<Vec<VariantResult>> {
+        let p = self.precision;
+        Ok(match (p, self.isa) {
+            #[cfg(target_arch = "x86_64")]
+            (Precision::F64, Isa::Avx512) => {
+                run_with::<Avx512D, Avx512D, LANES_AVX512_F64, isa::Avx512>(jobs, p)
+            }
+            #[cfg(target_arch = "x86_64")]
+            (Precision::F32, Isa::Avx512) => {
+                run_with::<X2<Avx512S>, Avx512D, LANES_AVX512_F32, isa::Avx512>(jobs, p)
+            }
+            #[cfg(target_arch = "x86_64")]
+            (Precision::F64, Isa::Avx2) => {
+                run_with::<Avx2D, Avx2D, LANES_AVX2_F64, isa::Avx2>(jobs, p)
+            }
+            #[cfg(target_arch = "x86_64")]
+            (Precision::F32, Isa::Avx2) => {
+                run_with::<X2<Avx2S>, Avx2D, LANES_AVX2_F32, isa::Avx2>(jobs, p)
+            }
+            (Precision::F64, _) => {
+                run_with::<X2<Scalar<f64>>, Scalar<f64>, LANES_PORTABLE_F64, isa::Portable>(jobs, p)
+            }
+            (Precision::F32, _) => {
+                run_with::<X2<Scalar<f32>>, Scalar<f64>, LANES_PORTABLE_F32, isa::Portable>(jobs, p)
+            }
+        })
+    }
+}
+
+/// What jobs must share to run in one block.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+struct Key {
+    profile: Profile,
+    dt: u64,
+    decimation: u32,
+    harmonics: Option<usize>,
+    histogram_bins: Option<usize>,
+    sine: bool,
+}
+
+fn key(job: &Job) -> Option<Key> {
+    if job.observers.record
+        || job.steps == 0
+        || job.decimation == 0
+        || !(job.dt > 0.0 && job.dt.is_finite())
+        || job.observers.histogram.is_some_and(|h| h.0 == 0)
+    {
+        return None;
+    }
+    Some(Key {
+        profile: Profile::of(&job.system)?,
+        dt: job.dt.to_bits(),
+        decimation: job.decimation,
+        harmonics: job.observers.harmonic.map(|(_, k)| k.max(1)),
+        histogram_bins: job.observers.histogram.map(|h| h.0),
+        sine: matches!(job.excitation, Excitation::Sine(_)),
+    })
+}
+
+/// Blocks (profile and job indices, at most `n` each) and the jobs left to the scalar engine.
+fn plan(jobs: &[Job], n: usize) -> (Vec<(Profile, Vec<usize>)>, Vec<usize>) {
+    let mut groups: std::collections::BTreeMap<Key, Vec<usize>> = Default::default();
+    let mut scalar = vec![];
+    for (i, j) in jobs.iter().enumerate() {
+        match key(j) {
+            Some(k) => groups.entry(k).or_default().push(i),
+            None => scalar.push(i),
+        }
+    }
+    let mut blocks = vec![];
+    for (k, mut idx) in groups {
+        if k.sine {
+            // lanes of one frequency and phase together: they share one road rotation
+            let sine = |i: usize| match &jobs[i].excitation {
+                Excitation::Sine(s) => *s,
+                _ => unreachable!("keyed as a sine"),
+            };
+            idx.sort_by(|&a, &b| {
+                let (x, y) = (sine(a), sine(b));
+                x.frequency
+                    .total_cmp(&y.frequency)
+                    .then(x.phase.total_cmp(&y.phase))
+                    .then(jobs[a].steps.cmp(&jobs[b].steps))
+                    .then(x.amplitude.total_cmp(&y.amplitude))
+            });
+        } else {
+            // identical excitations together: they share one exact evaluation per step
+            let mut reps: Vec<usize> = vec![];
+            let mut class = vec![0usize; jobs.len()];
+            for &i in &idx {
+                let c = reps
+                    .iter()
+                    .position(|&r| jobs[r].excitation == jobs[i].excitation);
+                class[i] = match c {
+                    Some(c) => c,
+                    None if reps.len() < 64 => {
+                        reps.push(i);
+                        reps.len() - 1
+                    }
+                    None => 64 + i,
+                };
+            }
+            idx.sort_by_key(|&i| (class[i], jobs[i].steps));
+        }
+        for c in idx.chunks(n) {
+            blocks.push((k.profile, c.to_vec()));
+        }
+    }
+    (blocks, scalar)
+}
+
+fn run_with<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
+    jobs: &[Job],
+    precision: Precision,
+) -> Vec<VariantResult> {
+    let (blocks, scalar) = plan(jobs, N);
+    let cpu = CpuEngine::new(precision);
+    enum Work<'a> {
+        Block(Profile, &'a [usize]),
+        One(usize),
+    }
+    let work: Vec<Work> = blocks
+        .iter()
+        .map(|(p, b)| Work::Block(*p, b))
+        .chain(scalar.iter().map(|&i| Work::One(i)))
+        .collect();
+    let done: Vec<Vec<(usize, VariantResult)>> = work
+        .par_iter()
+        .with_max_len(1)
+        .map(|w| match w {
+            Work::Block(p, idx) => run_block::<S, D, N, T>(jobs, idx, *p),
+            Work::One(i) => vec![(*i, cpu.run_one(&jobs[*i]))],
+        })
+        .collect();
+    let mut out: Vec<Option<VariantResult>> = (0..jobs.len()).map(|_| None).collect();
+    for (i, r) in done.into_iter().flatten() {
+        out[i] = Some(r);
+    }
+    out.into_iter()
+        .map(|r| r.expect("every job runs in a block or on the scalar engine"))
+        .collect()
+}
+
+/// The first output sample (`done` count, a multiple of `dec`) the reference observes: the
+/// first with `done · dt >= measure_start - 1e-12`.
+fn first_observed(measure_start: f64, dt: f64, dec: u64) -> u64 {
+    let thr = measure_start - 1e-12;
+    if thr.is_nan() || thr == f64::INFINITY {
+        return u64::MAX;
+    }
+    let ok = |j: u64| (j.saturating_mul(dec)) as f64 * dt >= thr;
+    let mut j = if thr <= 0.0 {
+        0
+    } else {
+        ((thr / (dt * dec as f64)).floor() as u64).saturating_sub(2)
+    };
+    while j > 0 && ok(j - 1) {
+        j -= 1;
+    }
+    while !ok(j) {
+        j += 1;
+    }
+    j.saturating_mul(dec)
+}
+
+/// Integrates the jobs `idx` (at most `N`) as one block.
+fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
+    jobs: &[Job],
+    idx: &[usize],
+    profile: Profile,
+) -> Vec<(usize, VariantResult)> {
+    const { assert!(N % S::W == 0 && N % D::W == 0) };
+    let lane = |i: usize| &jobs[idx[i.min(idx.len() - 1)]];
+    let dt = lane(0).dt;
+    let dec = lane(0).decimation as u64;
+    let systems: Vec<&System<f64>> = (0..N).map(|i| &lane(i).system).collect();
+    type E<S> = <S as Simd>::E;
+    let mut p = Params::<E<S>, N>::new(&systems[..N.min(idx.len())], dt);
+    if profile.general {
+        // Zero force at static, exactly, in the kernel's own arithmetic.
+        let zero = Vx::<S>::splat(E::<S>::ZERO);
+        for u in 0..N / S::W {
+            kernel::spring_raw::<S, N>(&p, u, zero).store(&mut p.spring_offset, u);
+            let res = kernel::hinge_sum::<S, N>(&p.damper, u, zero);
+            let c = Vx::<S>::load(&p.damper.constant, u);
+            (c - res).store(&mut p.damper.constant, u);
+        }
+    }
+    let h = E::<S>::from_f64(dt);
+    let mut steps = [0u64; N];
+    let mut first_obs = [0u64; N];
+    let mut lift_off = [0u64; N];
+    for i in 0..N {
+        let j = lane(i);
+        steps[i] = j.steps;
+        first_obs[i] = first_observed(j.measure_start, dt, dec);
+        lift_off[i] = j.system.tire.lift_off as u64;
+    }
+    let wheel_load = p.wheel_load.map(Real::to_f64);
+    let contact_threshold = p.contact_threshold.map(Real::to_f64);
+    let sub = dec * ANCHOR_STEPS.div_ceil(dec);
+    let fx = Fixed {
+        p,
+        steps,
+        first_obs,
+        dt,
+        h: [h, h * E::<S>::from_f64(0.5), h / E::<S>::from_f64(6.0)],
+        dec,
+        sub,
+    };
+    let excitations: Vec<&Excitation> = (0..N).map(|i| &lane(i).excitation).collect();
+    let road = RoadGen::<N>::new(&excitations, dt);
+    let (z0, v0) = road.exact(0.0);
+    let harmonic = lane(0).observers.harmonic.map(|(_, k)| {
+        let mut f = [0.0; N];
+        for (i, x) in f.iter_mut().enumerate() {
+            *x = lane(i).observers.harmonic.map(|h| h.0).unwrap_or(0.0);
+        }
+        (f, k)
+    });
+    let histogram = lane(0).observers.histogram.map(|(bins, _, _)| {
+        let mut lo = [0.0; N];
+        let mut hi = [0.0; N];
+        for i in 0..N {
+            let (_, l, u) = lane(i).observers.histogram.unwrap_or((bins, 0.0, 1.0));
+            lo[i] = l;
+            hi[i] = u;
+        }
+        (bins, lo, hi)
+    });
+    let zero = [E::<S>::ZERO; N];
+    let mut ln = Lanes {
+        st: State {
+            zs: zero,
+            vs: zero,
+            zu: zero,
+            vu: zero,
+            fh: zero,
+        },
+        road_z: z0.map(E::<S>::from_f64),
+        road_v: v0.map(E::<S>::from_f64),
+        road_term: [E::<S>::ZERO; N],
+        step: StepRoad::zero(),
+        road,
+        obs: LaneObservers::new(ObserverSetup {
+            harmonic,
+            interval: dec as f64 * dt,
+            histogram,
+            lift_off,
+            wheel_load,
+            contact: contact_threshold,
+        }),
+        tripped: false,
+        alive: [true; N],
+        diverged: [None; N],
+    };
+    for u in 0..N / S::W {
+        let (z, v) = (&ln.road_z, &ln.road_v);
+        let r: Vx<S> = if profile.general {
+            kernel::road_term::<S, N, true>(&fx.p, u, u, z, v)
+        } else {
+            kernel::road_term::<S, N, false>(&fx.p, u, u, z, v)
+        };
+        r.store(&mut ln.road_term, u);
+    }
+    // one set of parameters for every lane (a map over the excitation only)?
+    let uniform = (1..idx.len()).all(|i| jobs[idx[i]].system == jobs[idx[0]].system);
+    let last = fx.steps.iter().copied().max().unwrap_or(0);
+    let chunk = sub * CHECK_SUBS;
+    let mut n = 0;
+    while n < last {
+        let n1 = (n + chunk).min(last);
+        let snapshot = ln.clone();
+        ln.tripped = false;
+        isa::span::<T, S, D, N>(profile, uniform, &fx, &mut ln, n, n1, false);
+        if kernel::flagged(&fx, &ln, n) {
+            ln = snapshot;
+            isa::span::<T, S, D, N>(profile, uniform, &fx, &mut ln, n, n1, true);
+        }
+        n = n1;
+        kernel::retire(&fx, &mut ln, n);
+        if !ln.alive.iter().any(|&a| a) {
+            break;
+        }
+    }
+    (0..idx.len())
+        .map(|i| {
+            let outcome = match ln.diverged[i] {
+                Some(d) => Outcome {
+                    steps: d,
+                    diverged_at: Some(d as f64 * dt),
+                },
+                None => Outcome {
+                    steps: fx.steps[i],
+                    diverged_at: None,
+                },
+            };
+            (
+                idx[i],
+                VariantResult {
+                    outcome,
+                    observers: ln.obs.extract(i),
+                },
+            )
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_observed_sample_is_the_references() {
+        // the reference: t = done · dt >= measure_start - 1e-12, done a multiple of dec
+        let dt = 0.00025;
+        for &(ms, dec) in &[(0.0, 4u64), (12.5, 4), (12.5, 1), (3.3333, 7), (1e-13, 3)] {
+            let got = first_observed(ms, dt, dec);
+            let want = (0..)
+                .map(|j: u64| j * dec)
+                .find(|&d| d as f64 * dt >= ms - 1e-12)
+                .unwrap();
+            assert_eq!(got, want, "measure_start {ms}, decimation {dec}");
+        }
+        assert_eq!(first_observed(12.5, dt, 4), 50_000);
+        assert_eq!(first_observed(f64::NAN, dt, 4), u64::MAX);
+    }
+}

@@ -1,0 +1,435 @@
+//! The per-lane parameters of a block, structure of arrays, and the branch-free forms of the
+//! model's characteristics that the kernel evaluates.
+//!
+//! **Piecewise-linear curves as hinges.** A table `y(x)` through `x_0 < … < x_{n-1}`, continued
+//! with its end slopes, is written about the segment `a` that holds `x = 0` (the static point of
+//! a spring about equilibrium, rest for a damper):
+//!
+//! ```text
+//! y(x) = c + s_a x + Σ_{k>a} (s_k - s_{k-1}) max(x, x_k) + Σ_{1≤k≤a} (s_{k-1} - s_k) min(x, x_k)
+//! c    = y_a - s_a x_a - Σ_{k>a} (s_k - s_{k-1}) x_k - Σ_{1≤k≤a} (s_{k-1} - s_k) x_k
+//! ```
+//!
+//! with `s_j` the slope of segment `j` (N/m or N s/m). Each hinge is one `max`/`min` and one
+//! fused multiply-add: no search, no branch, no gather. It equals the reference's
+//! `y_i + (y_{i+1} - y_i)(x - x_i)/(x_{i+1} - x_i)` to rounding (an absolute error of a few
+//! `ε Σ |Δs_k x_k|`, 1e-13 N for the default damper).
+//!
+//! Missing parts are neutral values, not branches: a missing bump stop has gap `+∞` (so its
+//! `max(x - gap, 0)` is exactly 0), a bonded tire clamps at `-∞` instead of `-W`.
+
+use super::lanes::Real;
+use crate::model::{DamperCurve, SpringCurve, System};
+
+/// Which kernel a variant needs. P0 is the simple model (linear spring without stops,
+/// linear or bilinear damper, no hysteresis or friction); P1 the general one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Profile {
+    /// General model (tables, stops, hysteresis, friction).
+    pub general: bool,
+    /// Hysteresis lag on (general only).
+    pub hysteresis: bool,
+    /// Dry friction on (general only).
+    pub friction: bool,
+    /// Tire damping term evaluated (always in the general model).
+    pub tire_damping: bool,
+}
+
+impl Profile {
+    /// The profile of a system, or `None` when the block engine does not model it (the
+    /// adjustable damper and its control), so that the job falls back to the scalar engine.
+    pub fn of(sys: &System<f64>) -> Option<Profile> {
+        if sys.damper.control.is_some() {
+            return None;
+        }
+        let hysteresis = sys.damper.hysteresis.is_some();
+        let friction = sys.damper.friction.is_some();
+        let simple_damper = matches!(
+            sys.damper.curve,
+            DamperCurve::Linear { .. } | DamperCurve::Bilinear { .. }
+        );
+        if matches!(sys.damper.curve, DamperCurve::Adjustable { .. }) {
+            return None;
+        }
+        let s = &sys.spring;
+        let simple_spring = matches!(s.curve, SpringCurve::Linear { .. })
+            && s.bump_stop.is_none()
+            && s.hard_limit.is_none()
+            && s.rebound_stop.is_none()
+            && s.offset == 0.0;
+        if simple_spring && simple_damper && !hysteresis && !friction {
+            Some(Profile {
+                general: false,
+                hysteresis: false,
+                friction: false,
+                tire_damping: sys.tire.damping != 0.0,
+            })
+        } else {
+            Some(Profile {
+                general: true,
+                hysteresis,
+                friction,
+                tire_damping: true,
+            })
+        }
+    }
+}
+
+/// A curve as hinges (see the module docs), in f64 before it is rounded to the lane type.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hinges {
+    /// Slope of the anchor segment `s_a`.
+    pub slope: f64,
+    /// Constant `c`.
+    pub constant: f64,
+    /// `(x_k, Δs_k)` entering with `max(x, x_k)`.
+    pub right: Vec<(f64, f64)>,
+    /// `(x_k, Δs_k)` entering with `min(x, x_k)`.
+    pub left: Vec<(f64, f64)>,
+}
+
+impl Hinges {
+    /// A straight line `y = s x`.
+    pub fn line(slope: f64) -> Self {
+        Self {
+            slope,
+            constant: 0.0,
+            right: vec![],
+            left: vec![],
+        }
+    }
+
+    /// The hinge form of the table through `(x, y)` (strictly increasing `x`, end slopes
+    /// continued), anchored at the segment the reference evaluates at `x = 0`.
+    pub fn table(x: &[f64], y: &[f64]) -> Self {
+        let n = x.len();
+        let s: Vec<f64> = (0..n - 1)
+            .map(|j| (y[j + 1] - y[j]) / (x[j + 1] - x[j]))
+            .collect();
+        let a = x.partition_point(|&xi| xi <= 0.0).clamp(1, n - 1) - 1;
+        let mut c = y[a] - s[a] * x[a];
+        let mut right = vec![];
+        let mut left = vec![];
+        for k in a + 1..n - 1 {
+            let d = s[k] - s[k - 1];
+            right.push((x[k], d));
+            c -= d * x[k];
+        }
+        for k in 1..=a {
+            let d = s[k - 1] - s[k];
+            left.push((x[k], d));
+            c -= d * x[k];
+        }
+        Self {
+            slope: s[a],
+            constant: c,
+            right,
+            left,
+        }
+    }
+
+    /// The symmetric bilinear damper `c_h v + (c_l - c_h) clamp(v, ±v_k)`: slope `c_l` inside the
+    /// knee, hinges of `c_h - c_l` at `±v_k`; the constants cancel exactly.
+    pub fn bilinear(c_low: f64, c_high: f64, knee: f64) -> Self {
+        let d = c_high - c_low;
+        Self {
+            slope: c_low,
+            constant: 0.0,
+            right: vec![(knee, d)],
+            left: vec![(-knee, d)],
+        }
+    }
+
+    /// Reference evaluation (f64, in the hinge form): for tests.
+    pub fn eval(&self, x: f64) -> f64 {
+        let mut y = self.constant + self.slope * x;
+        for &(xk, d) in &self.right {
+            y += d * x.max(xk);
+        }
+        for &(xk, d) in &self.left {
+            y += d * x.min(xk);
+        }
+        y
+    }
+}
+
+/// Hinges of `N` lanes: lane `i` of entry `h` is the `h`-th hinge of that lane's curve; lanes
+/// with fewer hinges are padded with `Δs = 0` (which adds exactly zero).
+#[derive(Debug, Clone)]
+pub struct LaneHinges<E, const N: usize> {
+    /// Anchor slopes.
+    pub slope: [E; N],
+    /// Constants.
+    pub constant: [E; N],
+    /// Right hinges: break points `x_k` and slope changes.
+    pub right: Vec<([E; N], [E; N])>,
+    /// Left hinges.
+    pub left: Vec<([E; N], [E; N])>,
+}
+
+impl<E: Real, const N: usize> LaneHinges<E, N> {
+    fn new(h: &[Hinges]) -> Self {
+        let nr = h.iter().map(|c| c.right.len()).max().unwrap_or(0);
+        let nl = h.iter().map(|c| c.left.len()).max().unwrap_or(0);
+        let mut out = Self {
+            slope: [E::ZERO; N],
+            constant: [E::ZERO; N],
+            right: vec![([E::ZERO; N], [E::ZERO; N]); nr],
+            left: vec![([E::ZERO; N], [E::ZERO; N]); nl],
+        };
+        for (i, c) in h.iter().enumerate() {
+            out.slope[i] = E::from_f64(c.slope);
+            out.constant[i] = E::from_f64(c.constant);
+            for (k, &(x, d)) in c.right.iter().enumerate() {
+                out.right[k].0[i] = E::from_f64(x);
+                out.right[k].1[i] = E::from_f64(d);
+            }
+            for (k, &(x, d)) in c.left.iter().enumerate() {
+                out.left[k].0[i] = E::from_f64(x);
+                out.left[k].1[i] = E::from_f64(d);
+            }
+        }
+        out
+    }
+}
+
+/// Parameters of the `N` lanes of a block, in the lane type `E` (rounded from the f64 system
+/// exactly as the scalar engine's `System::cast` rounds them).
+#[derive(Debug, Clone)]
+pub struct Params<E, const N: usize> {
+    /// `1/M` (1/kg).
+    pub inv_sprung_mass: [E; N],
+    /// `1/m` (1/kg).
+    pub inv_unsprung_mass: [E; N],
+    /// Static wheel load `W` (N).
+    pub wheel_load: [E; N],
+    /// Lower clamp of the dynamic tire force: `-W` with lift-off, `-∞` bonded (N).
+    pub tire_floor: [E; N],
+    /// Tire stiffness `k_t` (N/m).
+    pub tire_stiffness: [E; N],
+    /// Tire damping `c_t` (N s/m).
+    pub tire_damping: [E; N],
+    /// Linear spring rate `k` (N/m) (simple profile).
+    pub spring_rate: [E; N],
+    /// Bilinear damper high-speed coefficient `c_h` (N s/m) (simple profile; linear: `c`).
+    pub damper_high: [E; N],
+    /// `c_l - c_h` (N s/m) (simple profile; linear: 0).
+    pub damper_delta: [E; N],
+    /// Knee velocity `v_k` (m/s) (simple profile).
+    pub damper_knee: [E; N],
+    /// `-v_k` (m/s).
+    pub damper_knee_neg: [E; N],
+    /// Spring curve as hinges (general profile), in deflection about static (m → N).
+    pub spring: LaneHinges<E, N>,
+    /// Bump-stop gap about static (m; `+∞` without).
+    pub bump_gap: [E; N],
+    /// Bump-stop stiffness (N/m).
+    pub bump_stiffness: [E; N],
+    /// Bump-stop progression (N/m³).
+    pub bump_progression: [E; N],
+    /// Hard-limit engagement about static (m; `+∞` without).
+    pub hard_compression: [E; N],
+    /// Hard-limit stiffness (N/m).
+    pub hard_stiffness: [E; N],
+    /// Rebound-stop engagement about static (m; `-∞` without).
+    pub rebound_compression: [E; N],
+    /// Minus the rebound-stop stiffness (N/m).
+    pub rebound_stiffness_neg: [E; N],
+    /// Force subtracted so that the spring force is exactly 0 at static (N).
+    pub spring_offset: [E; N],
+    /// Damper static characteristic as hinges (general profile): velocity (m/s) → force (N).
+    pub damper: LaneHinges<E, N>,
+    /// `1/τ` of the hysteresis lag (1/s).
+    pub inv_time_constant: [E; N],
+    /// Friction force `F_c` (N).
+    pub friction_force: [E; N],
+    /// `1/v_ε` of the friction smoothing (s/m).
+    pub inv_smoothing_velocity: [E; N],
+    /// Simple profile, per unit sprung mass: `k/M` (1/s²).
+    pub s_rate: [E; N],
+    /// `c_h/M` (1/s).
+    pub s_high: [E; N],
+    /// `(c_l - c_h)/M` (1/s).
+    pub s_delta: [E; N],
+    /// `-k_t/m` (1/s²).
+    pub u_tire_neg: [E; N],
+    /// `k_t/m` (1/s²).
+    pub u_tire: [E; N],
+    /// `-c_t/m` (1/s).
+    pub u_damping_neg: [E; N],
+    /// `c_t/m` (1/s).
+    pub u_damping: [E; N],
+    /// `-W/m` with lift-off, `-∞` bonded (m/s²).
+    pub u_floor: [E; N],
+    /// `-M/m` (1).
+    pub mass_ratio_neg: [E; N],
+    /// `(-M/m - 1) h/2` (s).
+    pub half_mass_ratio_neg_m1: [E; N],
+    /// `(-M/m - 1) h` (s).
+    pub full_mass_ratio_neg_m1: [E; N],
+    /// `-k_t` (N/m).
+    pub tire_stiffness_neg: [E; N],
+    /// `-c_t` (N s/m).
+    pub tire_damping_neg: [E; N],
+    /// Bump-contact threshold for the contact statistics: the reference's `in_bump_stop` is
+    /// `x > gap || x > hard`, i.e. `x > min(gap, hard)` (m; `+∞` without stops).
+    pub contact_threshold: [E; N],
+}
+
+impl<E: Real, const N: usize> Params<E, N> {
+    /// Parameters of `systems` (at most `N`; missing lanes repeat the last system).
+    pub fn new(systems: &[&System<f64>], dt: f64) -> Self {
+        assert!(!systems.is_empty() && systems.len() <= N);
+        let lane = |i: usize| systems[i.min(systems.len() - 1)];
+        let c = |v: f64| E::from_f64(v);
+        let arr = |f: &dyn Fn(&System<f64>) -> f64| -> [E; N] {
+            let mut a = [E::ZERO; N];
+            for (i, x) in a.iter_mut().enumerate() {
+                *x = c(f(lane(i)));
+            }
+            a
+        };
+        let inf = f64::INFINITY;
+        let spring_curves: Vec<Hinges> = (0..N)
+            .map(|i| {
+                let s = &lane(i).spring;
+                match &s.curve {
+                    SpringCurve::Linear { rate } => Hinges::line(*rate),
+                    SpringCurve::Table(t) => Hinges::table(t.x(), t.y()),
+                }
+            })
+            .collect();
+        let damper_curves: Vec<Hinges> = (0..N)
+            .map(|i| match &lane(i).damper.curve {
+                DamperCurve::Linear { coefficient } => Hinges::line(*coefficient),
+                DamperCurve::Bilinear {
+                    c_low,
+                    c_high,
+                    v_knee,
+                } => Hinges::bilinear(*c_low, *c_high, *v_knee),
+                DamperCurve::Table(t) => Hinges::table(t.x(), t.y()),
+                DamperCurve::Adjustable { .. } => Hinges::line(0.0),
+            })
+            .collect();
+        let mut p = Self {
+            inv_sprung_mass: arr(&|s| s.inv_sprung_mass),
+            inv_unsprung_mass: arr(&|s| s.inv_unsprung_mass),
+            wheel_load: arr(&|s| s.static_wheel_load),
+            tire_floor: arr(&|s| {
+                if s.tire.lift_off {
+                    -s.static_wheel_load
+                } else {
+                    -inf
+                }
+            }),
+            tire_stiffness: arr(&|s| s.tire.stiffness),
+            tire_damping: arr(&|s| s.tire.damping),
+            spring_rate: arr(&|s| match s.spring.curve {
+                SpringCurve::Linear { rate } => rate,
+                SpringCurve::Table(_) => 0.0,
+            }),
+            damper_high: arr(&|s| match s.damper.curve {
+                DamperCurve::Linear { coefficient } => coefficient,
+                DamperCurve::Bilinear { c_high, .. } => c_high,
+                _ => 0.0,
+            }),
+            damper_delta: [E::ZERO; N],
+            damper_knee: arr(&|s| match s.damper.curve {
+                DamperCurve::Bilinear { v_knee, .. } => v_knee,
+                _ => 1.0,
+            }),
+            damper_knee_neg: [E::ZERO; N],
+            spring: LaneHinges::new(&spring_curves),
+            bump_gap: arr(&|s| s.spring.bump_stop.map(|b| b.gap).unwrap_or(inf)),
+            bump_stiffness: arr(&|s| s.spring.bump_stop.map(|b| b.stiffness).unwrap_or(0.0)),
+            bump_progression: arr(&|s| s.spring.bump_stop.map(|b| b.progression).unwrap_or(0.0)),
+            hard_compression: arr(&|s| s.spring.hard_limit.map(|h| h.compression).unwrap_or(inf)),
+            hard_stiffness: arr(&|s| s.spring.hard_limit.map(|h| h.stiffness).unwrap_or(0.0)),
+            rebound_compression: arr(&|s| {
+                s.spring.rebound_stop.map(|r| r.compression).unwrap_or(-inf)
+            }),
+            rebound_stiffness_neg: arr(&|s| {
+                s.spring.rebound_stop.map(|r| -r.stiffness).unwrap_or(0.0)
+            }),
+            spring_offset: [E::ZERO; N],
+            damper: LaneHinges::new(&damper_curves),
+            inv_time_constant: arr(&|s| {
+                s.damper
+                    .hysteresis
+                    .map(|h| 1.0 / h.time_constant)
+                    .unwrap_or(0.0)
+            }),
+            friction_force: arr(&|s| s.damper.friction.map(|f| f.force).unwrap_or(0.0)),
+            inv_smoothing_velocity: arr(&|s| {
+                s.damper
+                    .friction
+                    .map(|f| 1.0 / f.smoothing_velocity)
+                    .unwrap_or(0.0)
+            }),
+            s_rate: arr(&|s| match s.spring.curve {
+                SpringCurve::Linear { rate } => rate * s.inv_sprung_mass,
+                SpringCurve::Table(_) => 0.0,
+            }),
+            s_high: arr(&|s| match s.damper.curve {
+                DamperCurve::Linear { coefficient } => coefficient * s.inv_sprung_mass,
+                DamperCurve::Bilinear { c_high, .. } => c_high * s.inv_sprung_mass,
+                _ => 0.0,
+            }),
+            s_delta: arr(&|s| match s.damper.curve {
+                DamperCurve::Bilinear { c_low, c_high, .. } => (c_low - c_high) * s.inv_sprung_mass,
+                _ => 0.0,
+            }),
+            u_tire_neg: arr(&|s| -s.tire.stiffness * s.inv_unsprung_mass),
+            u_tire: arr(&|s| s.tire.stiffness * s.inv_unsprung_mass),
+            u_damping_neg: arr(&|s| -s.tire.damping * s.inv_unsprung_mass),
+            u_damping: arr(&|s| s.tire.damping * s.inv_unsprung_mass),
+            u_floor: arr(&|s| {
+                if s.tire.lift_off {
+                    -s.static_wheel_load * s.inv_unsprung_mass
+                } else {
+                    -inf
+                }
+            }),
+            mass_ratio_neg: arr(&|s| -s.inv_unsprung_mass / s.inv_sprung_mass),
+            half_mass_ratio_neg_m1: [E::ZERO; N],
+            full_mass_ratio_neg_m1: [E::ZERO; N],
+            tire_stiffness_neg: arr(&|s| -s.tire.stiffness),
+            tire_damping_neg: arr(&|s| -s.tire.damping),
+            contact_threshold: arr(&|s| {
+                let b = s.spring.bump_stop.map(|b| b.gap).unwrap_or(inf);
+                let h = s.spring.hard_limit.map(|h| h.compression).unwrap_or(inf);
+                b.min(h)
+            }),
+        };
+        // Derived in the lane type, as the reference derives them at run time.
+        for i in 0..N {
+            let sys = lane(i);
+            if let DamperCurve::Bilinear { c_low, c_high, .. } = sys.damper.curve {
+                p.damper_delta[i] = c(c_low) - c(c_high);
+            }
+            p.damper_knee_neg[i] = -p.damper_knee[i];
+            // The reference's contact test runs in the lane type: compare against the rounded
+            // thresholds.
+            let b = sys.spring.bump_stop.map(|b| c(b.gap));
+            let h = sys.spring.hard_limit.map(|h| c(h.compression));
+            p.contact_threshold[i] = match (b, h) {
+                (Some(b), Some(h)) => {
+                    if b < h {
+                        b
+                    } else {
+                        h
+                    }
+                }
+                (Some(b), None) => b,
+                (None, Some(h)) => h,
+                (None, None) => E::INFINITY,
+            };
+        }
+        for i in 0..N {
+            let r = -lane(i).inv_unsprung_mass / lane(i).inv_sprung_mass - 1.0;
+            p.half_mass_ratio_neg_m1[i] = c(0.5 * dt * r);
+            p.full_mass_ratio_neg_m1[i] = c(dt * r);
+        }
+        p
+    }
+}
