@@ -84,25 +84,21 @@ pub struct Forces<S: Simd> {
 pub fn hinge_sum<S: Simd, const N: usize>(h: &LaneHinges<S::E, N>, u: usize, x: Vx<S>) -> Vx<S> {
     let mut a = lanes!(h.slope, u).mad(x, lanes!(h.constant, u));
     let mut b = Vx::splat(S::E::ZERO);
-    let r = &h.right;
-    let mut k = 0;
-    while k + 1 < r.len() {
-        a = lanes!(r[k].1, u).mad(x.max(lanes!(r[k].0, u)), a);
-        b = lanes!(r[k + 1].1, u).mad(x.max(lanes!(r[k + 1].0, u)), b);
-        k += 2;
+    let mut r = h.right.chunks_exact(2);
+    for k in &mut r {
+        a = lanes!(k[0].1, u).mad(x.max(lanes!(k[0].0, u)), a);
+        b = lanes!(k[1].1, u).mad(x.max(lanes!(k[1].0, u)), b);
     }
-    if k < r.len() {
-        b = lanes!(r[k].1, u).mad(x.max(lanes!(r[k].0, u)), b);
+    if let [k] = r.remainder() {
+        b = lanes!(k.1, u).mad(x.max(lanes!(k.0, u)), b);
     }
-    let l = &h.left;
-    let mut k = 0;
-    while k + 1 < l.len() {
-        a = lanes!(l[k].1, u).mad(x.min(lanes!(l[k].0, u)), a);
-        b = lanes!(l[k + 1].1, u).mad(x.min(lanes!(l[k + 1].0, u)), b);
-        k += 2;
+    let mut l = h.left.chunks_exact(2);
+    for k in &mut l {
+        a = lanes!(k[0].1, u).mad(x.min(lanes!(k[0].0, u)), a);
+        b = lanes!(k[1].1, u).mad(x.min(lanes!(k[1].0, u)), b);
     }
-    if k < l.len() {
-        a = lanes!(l[k].1, u).mad(x.min(lanes!(l[k].0, u)), a);
+    if let [k] = l.remainder() {
+        a = lanes!(k.1, u).mad(x.min(lanes!(k.0, u)), a);
     }
     a + b
 }

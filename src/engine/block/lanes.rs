@@ -369,16 +369,42 @@ impl<S: Simd> Vx<S> {
         let kf = Vx::<S>(S::round((y * Vx::splat(S::E::LOG2E)).0));
         let r = kf.mad(Vx::splat(-S::E::LN2_HI), y);
         let r = kf.mad(Vx::splat(-S::E::LN2_LO), r);
-        let c = S::E::EXP_POLY;
-        let mut p = Vx::splat(c[0]);
-        for &ck in &c[1..] {
-            p = p.mad(r, Vx::splat(ck));
-        }
+        let p = poly_estrin(S::E::EXP_POLY, r);
         let ex = Vx::<S>(S::scale2(p.0, kf.0));
         let one = Vx::splat(e);
         let th = (one - ex).div(one + ex);
         Vx(S::copysign(th.0, self.0))
     }
+}
+
+/// `Σ c_i r^(n-1-i)` (coefficients from the highest degree down) by Estrin's scheme: pairs
+/// `c_{2j} r + c_{2j+1}`, then pairs of those with `r²`, with `r⁴`, …: the dependency chain is
+/// `log2 n` multiply-adds deep instead of `n` (the polynomial sits on the critical path of the
+/// friction force).
+#[inline(always)]
+fn poly_estrin<S: Simd>(c: &[S::E], r: Vx<S>) -> Vx<S> {
+    // level 0: coefficients in increasing degree
+    let n = c.len();
+    let mut terms: [Vx<S>; 16] = [Vx::splat(S::E::ZERO); 16];
+    assert!(n <= 16);
+    for (i, t) in terms.iter_mut().enumerate().take(n) {
+        *t = Vx::splat(c[n - 1 - i]);
+    }
+    let mut len = n;
+    let mut x = r;
+    while len > 1 {
+        let half = len.div_ceil(2);
+        for j in 0..half {
+            terms[j] = if 2 * j + 1 < len {
+                terms[2 * j + 1].mad(x, terms[2 * j])
+            } else {
+                terms[2 * j]
+            };
+        }
+        len = half;
+        x = x * x;
+    }
+    terms[0]
 }
 
 impl<S: Simd> Add for Vx<S> {

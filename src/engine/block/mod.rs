@@ -84,7 +84,7 @@ impl BlockEngine {
 
 /// Lanes per block, AVX-512, f64 (four registers per quantity: enough independent work to
 /// hide the latency of one RK4 stage).
-pub const LANES_AVX512_F64: usize = 72;
+pub const LANES_AVX512_F64: usize = 64;
 /// Lanes per block, AVX-512, f32.
 pub const LANES_AVX512_F32: usize = 64;
 /// Lanes per block, AVX2, f64.
