@@ -39,7 +39,8 @@ enum Command {
         /// directories with `frfsweep merge`.
         #[arg(long, value_parser = parse_shard)]
         shard: Option<(usize, usize)>,
-        /// auto (a hardware GPU when one exists, else the CPU engine), cpu, or gpu.
+        /// auto (a hardware GPU when one exists, else the CPU engine), cpu (block engine, SIMD
+        /// across variants), cpu-reference (scalar reference engine) or gpu.
         #[arg(long, default_value = "auto")]
         engine: frfsweep::engine::select::EngineChoice,
     },

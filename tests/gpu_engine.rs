@@ -288,8 +288,15 @@ output_rate = 1000.0
 #[test]
 fn select_names_the_engine_and_why() {
     let (e, n) = select(EngineChoice::Cpu, Precision::F64).unwrap();
+    assert!(e.name().starts_with("block-f64-"), "{}", e.name());
+    assert!(n.contains(&e.name()) && n.contains("--engine cpu"), "{n}");
+    let (e, n) = select(EngineChoice::CpuReference, Precision::F64).unwrap();
     assert_eq!(e.name(), "cpu-f64");
-    assert!(n.contains("cpu-f64") && n.contains("--engine cpu"), "{n}");
+    assert!(n.contains("--engine cpu-reference"), "{n}");
+    assert_eq!(
+        "cpu-reference".parse::<EngineChoice>(),
+        Ok(EngineChoice::CpuReference)
+    );
     let (e, _) = select(EngineChoice::Cpu, Precision::F32).unwrap();
     assert_eq!(e.name(), "cpu-f32-mirror");
     assert_eq!("gpu".parse::<EngineChoice>(), Ok(EngineChoice::Gpu));
@@ -300,7 +307,7 @@ fn select_names_the_engine_and_why() {
     let (e, n) = select(EngineChoice::Auto, Precision::F64).unwrap();
     if gpu.adapter().device_type == "Cpu" {
         // a software rasterizer is slower than the CPU engine: auto keeps the CPU
-        assert_eq!(e.name(), "cpu-f64");
+        assert!(e.name().starts_with("block-f64-"), "{}", e.name());
         assert!(
             n.contains("software rasterizer") && n.contains(&gpu.adapter().name),
             "{n}"

@@ -31,9 +31,12 @@ fn without_an_adapter_auto_runs_on_the_cpu_and_gpu_is_an_error() {
         .to_string();
     assert!(err.starts_with("GPU: no GPU adapter"), "{err}");
     let (e, notice) = select(EngineChoice::Auto, Precision::F64).unwrap();
-    assert_eq!(e.name(), "cpu-f64");
+    assert!(e.name().starts_with("block-f64-"), "{}", e.name());
     assert!(
-        notice.starts_with("engine: cpu-f64 (--engine auto: GPU: no GPU adapter"),
+        notice.starts_with(&format!(
+            "engine: {} (--engine auto: GPU: no GPU adapter",
+            e.name()
+        )),
         "{notice}"
     );
     assert!(!notice.contains('\n'));

@@ -477,7 +477,7 @@ fn simulate(batch: &Batch, index: usize, job: &Job) -> crate::Result<VariantResu
                 status = 1;
                 break;
             }
-            if n >= p.sample_start && (n - p.sample_start) % p.decimation == 0 {
+            if n >= p.sample_start && (n - p.sample_start).is_multiple_of(p.decimation) {
                 k.observe(n, &y, road);
             }
         }

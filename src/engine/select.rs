@@ -1,11 +1,15 @@
-//! Choosing the engine: `--engine auto|cpu|gpu`.
+//! Choosing the engine: `--engine auto|cpu|cpu-reference|gpu`.
 //!
-//! - `cpu`: the CPU engine in the sweep's precision (f64; f32 is the shader's mirror).
+//! - `cpu`: the CPU engine in the sweep's precision: f64 on the block engine (variants in SIMD
+//!   lanes, [`super::block`]); f32 on the shader's mirror ([`MirrorF32Engine`]).
+//! - `cpu-reference`: the scalar reference engine ([`CpuEngine`]), one variant at a time: the
+//!   definition the others are tested against, 30-70x slower.
 //! - `gpu`: the GPU engine; no usable adapter is an error.
 //! - `auto`: the GPU engine when a usable adapter exists, else the CPU engine; and if the GPU
 //!   fails on a batch (unsupported input, lost device, failed map), that batch and the rest run
 //!   on the CPU. Every choice comes with a one-line notice saying which engine and why.
 
+use super::block::BlockEngine;
 use super::cpu::CpuEngine;
 use super::job::{Job, Precision, VariantResult};
 use super::mirror_f32::MirrorF32Engine;
@@ -20,8 +24,10 @@ pub enum EngineChoice {
     /// GPU when available, else CPU.
     #[default]
     Auto,
-    /// The CPU engine.
+    /// The CPU engine (block engine in f64).
     Cpu,
+    /// The scalar reference CPU engine.
+    CpuReference,
     /// The GPU engine (an error without a usable adapter).
     Gpu,
 }
@@ -32,17 +38,26 @@ impl std::str::FromStr for EngineChoice {
         match s {
             "auto" => Ok(Self::Auto),
             "cpu" => Ok(Self::Cpu),
+            "cpu-reference" => Ok(Self::CpuReference),
             "gpu" => Ok(Self::Gpu),
-            _ => Err(format!("unknown engine \"{s}\" (auto, cpu, gpu)")),
+            _ => Err(format!(
+                "unknown engine \"{s}\" (auto, cpu, cpu-reference, gpu)"
+            )),
         }
     }
 }
 
-fn cpu(precision: Precision) -> Box<dyn Engine> {
+/// The CPU engine of `precision` that `--engine cpu` runs: the block engine in f64, the
+/// shader's mirror in f32.
+pub fn cpu(precision: Precision) -> Box<dyn Engine> {
     match precision {
-        Precision::F64 => Box::new(CpuEngine::new(Precision::F64)),
+        Precision::F64 => Box::new(BlockEngine::new(Precision::F64)),
         Precision::F32 => Box::new(MirrorF32Engine::new()),
     }
+}
+
+fn reference(precision: Precision) -> Box<dyn Engine> {
+    Box::new(CpuEngine::new(precision))
 }
 
 fn precision_note(precision: Precision) -> &'static str {
@@ -60,6 +75,11 @@ pub fn select(choice: EngineChoice, precision: Precision) -> Result<(Box<dyn Eng
             let n = format!("engine: {} (--engine cpu)", e.name());
             Ok((e, n))
         }
+        EngineChoice::CpuReference => {
+            let e = reference(precision);
+            let n = format!("engine: {} (--engine cpu-reference)", e.name());
+            Ok((e, n))
+        }
         EngineChoice::Gpu => {
             let g = GpuEngine::new()?;
             let n = format!(
@@ -72,8 +92,8 @@ pub fn select(choice: EngineChoice, precision: Precision) -> Result<(Box<dyn Eng
         EngineChoice::Auto => match GpuEngine::new() {
             // A software rasterizer (llvmpipe/lavapipe) runs the f32 shader on the same cores as
             // the CPU engine: auto keeps the CPU engine (and the sweep's precision) there;
-            // --engine gpu picks it (on the bilinear bench map it ran 4x faster than the scalar
-            // CPU engine, in f32).
+            // --engine gpu picks it (on the bilinear bench map it ran at 4e7 variant-steps/s in
+            // f32, the block CPU engine at 6e8 in f64: BENCHMARKS.md).
             Ok(g) if g.adapter().device_type.eq_ignore_ascii_case("cpu") => {
                 let c = cpu(precision);
                 let n = format!(

@@ -263,7 +263,7 @@ pub fn gram(f: f64, dt: f64, n0: u64, d: u64, count: u64, k: usize) -> Vec<f64> 
         if i == 0 {
             (false, 0)
         } else {
-            (i % 2 == 0, i.div_ceil(2) as i64)
+            (i.is_multiple_of(2), i.div_ceil(2) as i64)
         }
     };
     let mut g = vec![0.0; n * n];

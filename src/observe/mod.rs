@@ -32,6 +32,17 @@ pub struct ObserverConfig {
     pub record: bool,
     /// Welch cross-spectra of the road against these responses.
     pub spectral: Option<(crate::spectral::WelchOptions, Vec<crate::model::Response>)>,
+    /// The responses whose statistics and harmonic fits are read afterwards; `None`: all.
+    /// An engine may skip the others (their sums are then NaN); the road's fit, the sample
+    /// count and the lift-off and bump-contact counts are always kept.
+    pub responses: Option<Vec<crate::model::Response>>,
+}
+
+impl ObserverConfig {
+    /// Whether response `r` must be observed.
+    pub fn wants(&self, r: crate::model::Response) -> bool {
+        self.responses.as_ref().is_none_or(|v| v.contains(&r))
+    }
 }
 
 /// The observers of one variant.

@@ -10,7 +10,7 @@ pub mod writer;
 
 pub use results::VariantMetrics;
 
-use crate::engine::{CpuEngine, Engine, Job};
+use crate::engine::{Engine, Job};
 use crate::error::{Error, Result};
 use crate::model::Response;
 use crate::sweep::{Plan, SweepFile};
@@ -121,10 +121,11 @@ pub fn tabulate_roads(plans: &mut [Plan], roads: &mut RoadCache) {
     }
 }
 
-/// Integrates every variant of `file` on the CPU engine of the file's precision.
+/// Integrates every variant of `file` on the CPU engine of the file's precision
+/// ([`crate::engine::select::cpu`]).
 pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
-    let engine = CpuEngine::new(file.spec.integration.precision);
-    simulate_on(&engine, file, opts)
+    let engine = crate::engine::select::cpu(file.spec.integration.precision);
+    simulate_on(engine.as_ref(), file, opts)
 }
 
 /// Integrates every variant of `file` on `engine`, batch by batch, keeping the results in
@@ -189,9 +190,11 @@ pub fn layout(file: &SweepFile) -> Result<(store::Layout, Vec<f64>)> {
     ))
 }
 
-/// Runs a sweep file on the CPU engine of its precision and writes its run directory.
+/// Runs a sweep file on the CPU engine of its precision ([`crate::engine::select::cpu`]) and
+/// writes its run directory.
 pub fn run(file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
-    run_on(&CpuEngine::new(file.spec.integration.precision), file, opts)
+    let engine = crate::engine::select::cpu(file.spec.integration.precision);
+    run_on(engine.as_ref(), file, opts)
 }
 
 /// Runs a sweep file on `engine`: batch by batch, each finished batch written atomically and

@@ -473,7 +473,7 @@ pub(crate) struct SegmentFft {
 impl SegmentFft {
     pub(crate) fn new(opts: &WelchOptions) -> Self {
         let nfft = opts.nfft;
-        let packed = nfft % 2 == 0 && nfft >= 2;
+        let packed = nfft.is_multiple_of(2) && nfft >= 2;
         let mut planner = FftPlanner::<f64>::new();
         let fft_len = if packed { nfft / 2 } else { nfft };
         let fft = planner.plan_fft_forward(fft_len);
@@ -645,7 +645,7 @@ impl Accumulator {
         let c = scale_of(self.fft.window(), self.opts.fs, self.opts.scaling);
         let mut f = vec![c; self.n_out];
         if self.opts.sides == Sides::OneSided {
-            let end = if self.opts.nfft % 2 == 0 {
+            let end = if self.opts.nfft.is_multiple_of(2) {
                 self.n_out - 1
             } else {
                 self.n_out

@@ -74,6 +74,7 @@ impl Plan {
                     .spectral
                     .as_ref()
                     .map(|s| (s.options.clone(), self.responses.clone())),
+                responses: Some(self.responses.clone()),
             },
         })
     }
