@@ -1,7 +1,7 @@
 //! The block engine against the scalar reference: the same results to rounding on every model
 //! it supports, the scalar path for what it does not, on every instruction set this CPU has.
 
-use frfsweep::engine::block::{BlockEngine, Isa};
+use frfsweep::engine::block::{BlockEngine, Blocks, Isa};
 use frfsweep::engine::{CpuEngine, Engine, Job, Precision, VariantResult};
 use frfsweep::observe::Observers;
 use frfsweep::sweep::SweepFile;
@@ -52,11 +52,19 @@ fn jobs(text: &str, max_steps: Option<u64>) -> Vec<Job> {
         .collect()
 }
 
+/// Every instruction set this CPU has, with full blocks and with one-register blocks.
 fn engines(p: Precision) -> Vec<BlockEngine> {
     [Isa::Avx512, Isa::Avx2, Isa::Portable]
         .into_iter()
         .filter_map(|i| BlockEngine::with_isa(p, i))
-        .collect()
+        .flat_map(|e| [e.with_blocks(Blocks::Full), e.with_blocks(Blocks::Register)])
+        .fold(vec![], |mut v: Vec<BlockEngine>, e| {
+            // f32 keeps full blocks: one of each label
+            if v.iter().all(|x| x.label() != e.label()) {
+                v.push(e);
+            }
+            v
+        })
 }
 
 /// Largest relative difference of the first-harmonic FRF `Y_1(c)/Y_1(road)` over channels.
@@ -115,7 +123,7 @@ fn run_both(jobs: &[Job], p: Precision) -> Vec<(String, Vec<VariantResult>, Vec<
         .into_iter()
         .map(|e| {
             let reference = CpuEngine::new(p).run(jobs).unwrap();
-            (e.name(), e.run(jobs).unwrap(), reference)
+            (e.label(), e.run(jobs).unwrap(), reference)
         })
         .collect()
 }
@@ -463,5 +471,51 @@ log_range = {{ from = 0.8, to = 20.0, steps = 9 }}
             g < 1e-3 && ph < 1e-3,
             "{name}: gain {g:e}, phase {ph:e} rad"
         );
+    }
+}
+
+#[test]
+fn welch_spectra_agree_with_the_scalar_engine() {
+    // a chirp map's H1 estimates, accumulated from the block's samples lane by lane
+    let tail = r#"[excitation]
+kind = "eusama"
+amplitude = 0.003
+duration = 12.0
+
+[integration]
+dt = 0.00025
+output_rate = 250.0
+
+[spectral]
+resolution = 0.5
+overlap = 0.5
+band = [1.0, 25.0]
+
+[outputs]
+responses = ["sprung_displacement", "tire_force", "suspension_deflection"]
+
+[[axis]]
+parameter = "damper.scale"
+values = [0.5, 1.0, 1.5]
+"#;
+    let all = jobs(&nonlinear(tail), None);
+    for (name, got, want) in run_both(&all, Precision::F64) {
+        let mut worst: f64 = 0.0;
+        for (a, b) in got.into_iter().zip(want) {
+            assert_eq!(a.outcome, b.outcome);
+            let sa = a.observers.spectral.expect("spectra").finish().unwrap();
+            let sb = b.observers.spectral.expect("spectra").finish().unwrap();
+            assert_eq!(sa.n_segments, sb.n_segments);
+            for k in 0..3 {
+                let (ha, hb) = (sa.h1(k).unwrap(), sb.h1(k).unwrap());
+                for (f, (x, y)) in sa.freqs.iter().zip(ha.iter().zip(&hb)) {
+                    if (1.0..=25.0).contains(f) {
+                        worst = worst.max((x - y).norm() / y.norm());
+                    }
+                }
+            }
+        }
+        eprintln!("{name}: H1 differs by {worst:.2e}");
+        assert!(worst < 1e-12, "{name}: H1 differs by {worst:e}");
     }
 }

@@ -30,6 +30,7 @@ use super::cpu::CpuEngine;
 use super::job::{Job, Outcome, Precision, VariantResult};
 use crate::excitation::Excitation;
 use crate::model::{Response, System};
+use crate::observe::{Observers, SpectralObserver};
 use isa::Target;
 use kernel::{Fixed, Lanes, State, ANCHOR_STEPS, CHECK_SUBS};
 #[cfg(target_arch = "x86_64")]
@@ -46,6 +47,20 @@ pub struct BlockEngine {
     /// Float type to integrate in.
     pub precision: Precision,
     isa: Isa,
+    blocks: Blocks,
+}
+
+/// How many lanes a block has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Blocks {
+    /// [`Blocks::Full`], or [`Blocks::Register`] in f64 for a batch too small to give every
+    /// thread a full block.
+    #[default]
+    Auto,
+    /// [`BlockEngine::lanes`] lanes.
+    Full,
+    /// One register of lanes (f64 only; f32 keeps full blocks).
+    Register,
 }
 
 impl BlockEngine {
@@ -54,12 +69,34 @@ impl BlockEngine {
         Self {
             precision,
             isa: Isa::detect(),
+            blocks: Blocks::Auto,
         }
+    }
+
+    /// The same engine with blocks of `blocks` lanes (for tests and benchmarks).
+    pub fn with_blocks(self, blocks: Blocks) -> Self {
+        Self { blocks, ..self }
     }
 
     /// An engine on instruction set `isa`, if this CPU supports it (for tests and benchmarks).
     pub fn with_isa(precision: Precision, isa: Isa) -> Option<Self> {
-        isa.supported().then_some(Self { precision, isa })
+        isa.supported().then_some(Self {
+            precision,
+            isa,
+            blocks: Blocks::Auto,
+        })
+    }
+
+    /// The engine's name and its block size (`block-f64-avx512, 8-lane blocks`).
+    pub fn label(&self) -> String {
+        let lanes = match (self.blocks, self.precision, self.isa) {
+            (Blocks::Register, Precision::F64, Isa::Avx512) => "8-lane".to_string(),
+            (Blocks::Register, Precision::F64, Isa::Avx2) => "4-lane".to_string(),
+            (Blocks::Register, Precision::F64, Isa::Portable) => "2-lane".to_string(),
+            (Blocks::Auto, ..) => "auto-size".to_string(),
+            _ => format!("{}-lane", self.lanes()),
+        };
+        format!("{}, {lanes} blocks", super::Engine::name(self))
     }
 
     /// The instruction set in use.
@@ -108,10 +145,28 @@ impl super::Engine for BlockEngine {
         format!("block-{p}-{}", self.isa.name())
     }
 
-    /// Runs a batch; results are in the order of `jobs`.
+    /// Runs a batch; results are in the order of `jobs`. A batch too small to give every
+    /// thread a full block runs in f64 in blocks of one register (8 lanes with AVX-512), so
+    /// that few variants still spread over the threads and padding lanes cost little.
     fn run(&self, jobs: &[Job]) -> crate::Result<Vec<VariantResult>> {
         let p = self.precision;
+        let small = match self.blocks {
+            Blocks::Auto => jobs.len() < rayon::current_num_threads() * self.lanes(),
+            Blocks::Full => false,
+            Blocks::Register => true,
+        };
         Ok(match (p, self.isa) {
+            #[cfg(target_arch = "x86_64")]
+            (Precision::F64, Isa::Avx512) if small => {
+                run_with::<Avx512D, Avx512D, { Avx512D::W }, isa::Avx512>(jobs, p)
+            }
+            #[cfg(target_arch = "x86_64")]
+            (Precision::F64, Isa::Avx2) if small => {
+                run_with::<Avx2D, Avx2D, { Avx2D::W }, isa::Avx2>(jobs, p)
+            }
+            (Precision::F64, Isa::Portable) if small => {
+                run_with::<X2<Scalar<f64>>, Scalar<f64>, 2, isa::Portable>(jobs, p)
+            }
             #[cfg(target_arch = "x86_64")]
             (Precision::F64, Isa::Avx512) => {
                 run_with::<Avx512D, Avx512D, LANES_AVX512_F64, isa::Avx512>(jobs, p)
@@ -153,7 +208,6 @@ struct Key {
 
 fn key(job: &Job) -> Option<Key> {
     if job.observers.record
-        || job.observers.spectral.is_some()
         || job.steps == 0
         || job.decimation == 0
         || !(job.dt > 0.0 && job.dt.is_finite())
@@ -347,6 +401,17 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
         }
         (bins, lo, hi)
     });
+    // Welch observers of the block's jobs, fed after each accepted chunk
+    let mut spectral: Vec<Option<SpectralObserver>> = idx
+        .iter()
+        .map(|&i| {
+            let (o, r) = jobs[i].observers.spectral.as_ref()?;
+            Some(
+                SpectralObserver::new(o.clone(), r.clone())
+                    .expect("Welch options are validated when the plan is built"),
+            )
+        })
+        .collect();
     let zero = [E::<S>::ZERO; N];
     let mut ln = Lanes {
         st: State {
@@ -369,6 +434,7 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
             wheel_load,
             contact: contact_threshold,
             active: Response::ALL.map(|r| lane(0).observers.wants(r)),
+            spectral: std::array::from_fn(|i| spectral.get(i).is_some_and(Option::is_some)),
         }),
         tripped: false,
         alive: [true; N],
@@ -398,13 +464,16 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
             isa::span::<T, S, D, N>(profile, uniform, &fx, &mut ln, n, n1, true);
         }
         n = n1;
+        ln.obs.drain_spectra(&mut spectral);
         kernel::retire(&fx, &mut ln, n);
         if !ln.alive.iter().any(|&a| a) {
             break;
         }
     }
-    (0..idx.len())
-        .map(|i| {
+    spectral
+        .into_iter()
+        .enumerate()
+        .map(|(i, welch)| {
             let outcome = match ln.diverged[i] {
                 Some(d) => Outcome {
                     steps: d,
@@ -419,7 +488,10 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
                 idx[i],
                 VariantResult {
                     outcome,
-                    observers: ln.obs.extract(i),
+                    observers: Observers {
+                        spectral: welch,
+                        ..ln.obs.extract(i)
+                    },
                 },
             )
         })

@@ -22,7 +22,10 @@
 
 use super::lanes::{Real, Simd, Vx};
 use super::road::Basis;
-use crate::observe::{ChannelStats, FirstHarmonic, Histogram, Observers, Stats};
+use crate::model::ResponseSample;
+use crate::observe::{
+    ChannelStats, FirstHarmonic, Histogram, Observer, Observers, SpectralObserver, Stats,
+};
 
 /// Responses per sample (as [`crate::model::Response::ALL`]).
 pub const RESPONSES: usize = 8;
@@ -107,6 +110,10 @@ pub struct LaneObservers<E, const N: usize> {
     contact: [f64; N],
     /// Responses whose statistics and projections are accumulated (the others stay NaN).
     active: [bool; RESPONSES],
+    /// Samples (road, then the responses, in f64) waiting for lane `i`'s Welch observer, for
+    /// the lanes that have one (`None` for the others). They stay here until the chunk they
+    /// belong to is accepted ([`LaneObservers::drain_spectra`]): a replayed chunk replays them.
+    pending: Vec<Option<Vec<[f64; CHANNELS]>>>,
 }
 
 /// What fixes the observers of `N` lanes.
@@ -125,6 +132,8 @@ pub struct ObserverSetup<const N: usize> {
     pub contact: [f64; N],
     /// Responses to accumulate (indexed like [`crate::model::Response::ALL`]).
     pub active: [bool; RESPONSES],
+    /// Lanes with a Welch observer.
+    pub spectral: [bool; N],
 }
 
 impl<E: Real, const N: usize> LaneObservers<E, N> {
@@ -166,6 +175,7 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
             wheel_load: s.wheel_load,
             contact: s.contact,
             active: s.active,
+            pending: s.spectral.iter().map(|&on| on.then(Vec::new)).collect(),
         }
     }
 
@@ -225,6 +235,9 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
         }
         if self.histogram.is_some() {
             self.fold_histogram();
+        }
+        if self.pending.iter().any(Option::is_some) {
+            self.stage_spectra();
         }
         self.buf.len = 0;
         self.buf.full = true;
@@ -405,6 +418,46 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
         let h = self.harmonic.as_mut().expect("checked");
         h.gram = gram;
         h.proj = proj;
+    }
+
+    /// The buffered samples of the lanes with Welch observers, staged in sample order, each
+    /// value formed in f64 as the reference forms it.
+    fn stage_spectra(&mut self) {
+        for j in 0..self.buf.len {
+            let m = &self.buf.mask[j];
+            let y = &self.buf.y[j];
+            for (i, p) in self.pending.iter_mut().enumerate() {
+                let Some(p) = p else { continue };
+                if m[i] == 0 {
+                    continue;
+                }
+                p.push(std::array::from_fn(|c| {
+                    let (k, add_w) = SOURCE[c];
+                    let x = y[k][i].to_f64();
+                    if add_w {
+                        self.wheel_load[i] + x
+                    } else {
+                        x
+                    }
+                }));
+            }
+        }
+    }
+
+    /// Feeds the staged samples to the lanes' Welch observers (after a chunk is accepted).
+    pub fn drain_spectra(&mut self, observers: &mut [Option<SpectralObserver>]) {
+        for (p, w) in self.pending.iter_mut().zip(observers) {
+            let (Some(p), Some(w)) = (p, w) else { continue };
+            for v in p.drain(..) {
+                w.observe(&ResponseSample {
+                    t: f64::NAN, // the spectra need no time stamp
+                    road: v[0],
+                    values: std::array::from_fn(|c| v[c + 1]),
+                    lifted_off: false,
+                    on_bump_stop: false,
+                });
+            }
+        }
     }
 
     /// The buffered deflections into the histograms (the reference's binning, lane by lane).

@@ -103,8 +103,14 @@ pub enum RoadGen<const N: usize> {
     SharedSine(Box<SharedSine<N>>),
     /// One excitation of any kind for every lane, evaluated exactly.
     SharedEval(Box<Excitation>),
-    /// An excitation per lane, evaluated exactly.
-    LaneEval(Vec<Excitation>),
+    /// Several excitations, each evaluated exactly once per road time and handed to the lanes
+    /// of its class (`class[i]` indexes `distinct`; padding lanes repeat the last).
+    LaneEval {
+        /// The distinct excitations of the block.
+        distinct: Vec<Excitation>,
+        /// Lane `i` runs `distinct[class[i]]`.
+        class: Box<[usize; N]>,
+    },
 }
 
 /// Rotation by `δ = 2π f d` for a step of `d` seconds: `(cos δ, sin δ)`, reduced in cycles.
@@ -184,7 +190,18 @@ impl<const N: usize> RoadGen<N> {
         if (1..N).all(|i| lane(i) == lane(0)) {
             RoadGen::SharedEval(Box::new(lane(0).clone()))
         } else {
-            RoadGen::LaneEval((0..N).map(|i| lane(i).clone()).collect())
+            let mut distinct: Vec<Excitation> = vec![];
+            let mut class = Box::new([0; N]);
+            for (i, c) in class.iter_mut().enumerate() {
+                *c = match distinct.iter().position(|e| e == lane(i)) {
+                    Some(k) => k,
+                    None => {
+                        distinct.push(lane(i).clone());
+                        distinct.len() - 1
+                    }
+                };
+            }
+            RoadGen::LaneEval { distinct, class }
         }
     }
 
@@ -215,11 +232,11 @@ impl<const N: usize> RoadGen<N> {
                 z = [r.z; N];
                 v = [r.v; N];
             }
-            RoadGen::LaneEval(e) => {
+            RoadGen::LaneEval { distinct, class } => {
+                let r: Vec<_> = distinct.iter().map(|e| e.eval(t)).collect();
                 for i in 0..N {
-                    let r = e[i].eval(t);
-                    z[i] = r.z;
-                    v[i] = r.v;
+                    z[i] = r[class[i]].z;
+                    v[i] = r[class[i]].v;
                 }
             }
         }
@@ -242,7 +259,7 @@ impl<const N: usize> RoadGen<N> {
                     (grp.s, grp.c) = sine_at(grp.frequency, grp.phase, t);
                 }
             }
-            RoadGen::SharedEval(_) | RoadGen::LaneEval(_) => {}
+            RoadGen::SharedEval(_) | RoadGen::LaneEval { .. } => {}
         }
     }
 
@@ -317,11 +334,14 @@ impl<const N: usize> RoadGen<N> {
                 out.v_mid = [E::from_f64(m.v); N];
                 out.v_end = [E::from_f64(d.v); N];
             }
-            RoadGen::LaneEval(e) => {
+            RoadGen::LaneEval { distinct, class } => {
                 let t = n as f64 * dt;
+                let r: Vec<_> = distinct
+                    .iter()
+                    .map(|e| (e.eval(t + 0.5 * dt), e.eval(t + dt)))
+                    .collect();
                 for i in 0..N {
-                    let m = e[i].eval(t + 0.5 * dt);
-                    let d = e[i].eval(t + dt);
+                    let (m, d) = r[class[i]];
                     out.z_mid[i] = E::from_f64(m.z);
                     out.z_end[i] = E::from_f64(d.z);
                     out.v_mid[i] = E::from_f64(m.v);
