@@ -101,8 +101,8 @@ fn cpu_engine(c: &mut Criterion) {
             let engine = BlockEngine::new(precision);
             for threads in [1, 2] {
                 let p = pool(threads);
-                let id = format!("{model}/{}/{threads}t", engine.name());
-                g.bench_function(BenchmarkId::from_parameter(id), |b| {
+                let id = BenchmarkId::new(model, format!("{}-{threads}t", engine.name()));
+                g.bench_function(id, |b| {
                     b.iter(|| p.install(|| engine.run(&jobs).expect("run")))
                 });
             }
@@ -115,13 +115,17 @@ fn cpu_engine(c: &mut Criterion) {
     let engine = CpuEngine::new(Precision::F64);
     for threads in [1, 2] {
         let p = pool(threads);
-        let id = format!("bilinear/{}/{threads}t", engine.name());
-        g.bench_function(BenchmarkId::from_parameter(id), |b| {
+        let id = BenchmarkId::new("bilinear", format!("{}-{threads}t", engine.name()));
+        g.bench_function(id, |b| {
             b.iter(|| p.install(|| engine.run(&jobs).expect("run")))
         });
     }
     g.finish();
 }
 
-criterion_group!(benches, cpu_engine);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = cpu_engine
+}
 criterion_main!(benches);
