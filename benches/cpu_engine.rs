@@ -5,8 +5,9 @@
 //!
 //! - `linear`: the map's car with a linear damper (2000 N s/m);
 //! - `bilinear`: the map itself;
-//! - `nonlinear`: the paper's nonlinear corner (table spring with bump stop, hard limit and
-//!   rebound stop; table damper with hysteresis and friction; tire damping and lift-off).
+//! - `nonlinear`: `sweeps/bench-nonlinear-map.toml`, the paper's nonlinear corner (table spring
+//!   with bump stop, hard limit and rebound stop; table damper with hysteresis and friction;
+//!   tire damping and lift-off) on the same grid.
 //!
 //! plus the scalar reference engine (one variant at a time, rayon across variants) on the
 //! bilinear map. Each iteration integrates all 4,096 variants for [`STEPS`] steps (the fit
@@ -23,50 +24,20 @@ use std::time::Duration;
 /// Steps per variant and iteration (the map runs 100,000; throughput does not depend on it).
 const STEPS: u64 = 20_000;
 
-const NONLINEAR: &str = r#"
-[spring]
-kind = "table"
-compression = [0.0, 0.05, 0.10, 0.15, 0.20]
-force = [0.0, 1230.0, 2480.0, 3760.0, 5060.0]
-bump_stop = { gap = 0.178, stiffness = 30000.0, progression = 2.0e7 }
-hard_limit = { compression = 0.228, stiffness = 1.0e7 }
-rebound_stop = { compression = 0.038, stiffness = 50000.0 }
-
-[damper]
-kind = "table"
-compression = { velocity = [0.05, 0.1, 0.2, 0.3, 0.5, 1.0], force = [115.0, 230.0, 460.0, 578.0, 814.0, 1404.0] }
-rebound = { velocity = [0.05, 0.1, 0.2, 0.3, 0.5, 1.0], force = [165.0, 330.0, 660.0, 830.0, 1170.0, 2020.0] }
-hysteresis = { time_constant = 0.004 }
-friction = { force = 40.0, smoothing_velocity = 0.005 }
-
-[tire]
-stiffness = 200000.0
-damping = 50.0
-lift_off = true
-"#;
-
-/// The map's sweep text with the car section `[spring]` .. `[excitation]` replaced.
-fn with_car(map: &str, car: &str) -> String {
-    let (a, rest) = map.split_once("[spring]").expect("map has [spring]");
-    let (_, b) = rest
-        .split_once("[excitation]")
-        .expect("map has [excitation]");
-    format!("{a}{car}\n[excitation]{b}")
+/// A sweep file of `sweeps/`.
+fn sweep(name: &str) -> String {
+    let path = format!("{}/sweeps/{name}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
 fn workload(model: &str) -> Vec<Job> {
-    let map = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/sweeps/bench-bilinear-map.toml"
-    ))
-    .expect("sweeps/bench-bilinear-map.toml");
     let text = match model {
-        "bilinear" => map,
-        "linear" => map.replace(
+        "bilinear" => sweep("bench-bilinear-map.toml"),
+        "linear" => sweep("bench-bilinear-map.toml").replace(
             "kind = \"bilinear\"\nc_low = 2800.0                 # N s/m below the knee\nc_high = 1440.0                # N s/m above the knee\nknee_velocity = 0.2            # m/s",
             "kind = \"linear\"\ncoefficient = 2000.0",
         ),
-        "nonlinear" => with_car(&map, NONLINEAR),
+        "nonlinear" => sweep("bench-nonlinear-map.toml"),
         _ => unreachable!(),
     };
     assert!(model != "linear" || text.contains("coefficient = 2000.0"));

@@ -184,40 +184,18 @@ log_range = { from = 0.7, to = 25.0, steps = 21 }
     }
 }
 
-/// The paper's nonlinear corner (table spring with bump stop, hard limit and rebound stop;
-/// asymmetric table damper with hysteresis and friction; tire that lifts off); `tail` sets
-/// excitation, integration and axes.
+/// The paper's nonlinear corner of `sweeps/bench-nonlinear-map.toml` (table spring with bump
+/// stop, hard limit and rebound stop; asymmetric table damper with hysteresis and friction;
+/// tire damping and lift-off), everything before its `[excitation]`; `tail` sets excitation,
+/// integration and axes.
 fn nonlinear(tail: &str) -> String {
-    format!(
-        r#"name = "block-test-nonlinear"
-
-[vehicle]
-sprung_mass = 300.0
-unsprung_mass = 40.0
-
-[spring]
-kind = "table"
-compression = [0.0, 0.05, 0.10, 0.15, 0.20]
-force = [0.0, 1230.0, 2480.0, 3760.0, 5060.0]
-bump_stop = {{ gap = 0.178, stiffness = 30000.0, progression = 2.0e7 }}
-hard_limit = {{ compression = 0.228, stiffness = 1.0e7 }}
-rebound_stop = {{ compression = 0.038, stiffness = 50000.0 }}
-
-[damper]
-kind = "table"
-compression = {{ velocity = [0.05, 0.1, 0.2, 0.3, 0.5, 1.0], force = [115.0, 230.0, 460.0, 578.0, 814.0, 1404.0] }}
-rebound = {{ velocity = [0.05, 0.1, 0.2, 0.3, 0.5, 1.0], force = [165.0, 330.0, 660.0, 830.0, 1170.0, 2020.0] }}
-hysteresis = {{ time_constant = 0.004 }}
-friction = {{ force = 40.0, smoothing_velocity = 0.005 }}
-
-[tire]
-stiffness = 200000.0
-damping = 50.0
-lift_off = true
-
-{tail}
-"#
-    )
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/sweeps/bench-nonlinear-map.toml"
+    );
+    let text = std::fs::read_to_string(path).expect("sweeps/bench-nonlinear-map.toml");
+    let car = text.split("[excitation]").next().expect("a car section");
+    format!("{car}\n{tail}")
 }
 
 /// Worst (gain, statistics, phase) differences over a batch, with a line on stderr.
