@@ -365,7 +365,13 @@ impl<S: Simd> Vx<S> {
     #[inline(always)]
     pub fn tanh(self) -> Self {
         let e = S::E::ONE;
-        let a = self.abs().min(Vx::splat(S::E::TANH_CLAMP));
+        let clamp = Vx::splat(S::E::TANH_CLAMP);
+        let a = self.abs().min(clamp);
+        if S::kbits(clamp.gt(a)) == 0 {
+            // Every lane at the clamp, where the formula below gives ±1 to the last bit
+            // (tested): skip it. Friction's tanh(v / v_ε) sits there most of the time.
+            return Vx(S::copysign(Vx::<S>::splat(e).0, self.0));
+        }
         let y = a * Vx::splat(-(e + e));
         let kf = Vx::<S>(S::round((y * Vx::splat(S::E::LOG2E)).0));
         let r = kf.mad(Vx::splat(-S::E::LN2_HI), y);
@@ -1157,6 +1163,63 @@ mod tests {
         assert!(worst32 < 3e-7, "f32 tanh error {worst32:e}");
         let big = Vx::<Scalar<f64>>::splat(-1e300).tanh().0;
         assert_eq!(big, -1.0);
+    }
+
+    /// At and beyond the clamp the formula gives ±1 exactly, so the shortcut taken when every
+    /// lane is there changes no bit.
+    fn saturated_lanes_are_exact<S: Simd>() {
+        let c = S::E::TANH_CLAMP.to_f64();
+        let xs = [
+            c,
+            -c,
+            1.5 * c,
+            -40.0 * c,
+            1e30,
+            c * (1.0 + 1e-6),
+            -c * 1.001,
+            3.0 * c,
+        ];
+        let mut mixed = [S::E::ZERO; 16];
+        let mut sat = [S::E::ZERO; 16];
+        for k in 0..16 {
+            // mixed: lane 0 of every register below the clamp (the formula runs for all)
+            let x = S::E::from_f64(xs[k % 8]);
+            sat[k] = x;
+            mixed[k] = if k % S::W == 0 {
+                S::E::from_f64(0.3)
+            } else {
+                x
+            };
+        }
+        let (mut a, mut b) = ([S::E::ZERO; 16], [S::E::ZERO; 16]);
+        for u in 0..16 / S::W {
+            Vx::<S>::load(&mixed, u).tanh().store(&mut a, u);
+            Vx::<S>::load(&sat, u).tanh().store(&mut b, u);
+        }
+        for k in 0..16 {
+            let one = if sat[k].to_f64() < 0.0 { -1.0 } else { 1.0 };
+            assert_eq!(b[k].to_f64(), one, "shortcut, lane {k}");
+            if k % S::W != 0 {
+                assert_eq!(a[k].to_f64(), one, "formula, lane {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn tanh_shortcut_at_the_clamp_changes_no_bit() {
+        saturated_lanes_are_exact::<X2<Scalar<f64>>>();
+        saturated_lanes_are_exact::<X2<Scalar<f32>>>();
+        #[cfg(target_arch = "x86_64")]
+        {
+            if super::super::isa::Isa::Avx512.supported() {
+                saturated_lanes_are_exact::<Avx512D>();
+                saturated_lanes_are_exact::<Avx512S>();
+            }
+            if super::super::isa::Isa::Avx2.supported() {
+                saturated_lanes_are_exact::<Avx2D>();
+                saturated_lanes_are_exact::<Avx2S>();
+            }
+        }
     }
 
     #[test]
