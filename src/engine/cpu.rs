@@ -12,6 +12,17 @@ pub const RUNAWAY_DISPLACEMENT: f64 = 10.0;
 /// Velocity (m/s) beyond which a run counts as diverged.
 pub const RUNAWAY_VELOCITY: f64 = 1.0e3;
 
+/// Whether displacements `z_M`, `z_m` (m) and velocities `ż_M`, `ż_m` (m/s) are inside the
+/// runaway limits (false for NaN): the divergence rule every f64-comparing engine applies,
+/// with a finiteness check of the whole state beside it.
+#[inline]
+pub fn within_runaway_limits(zs: f64, zu: f64, vs: f64, vu: f64) -> bool {
+    zs.abs() < RUNAWAY_DISPLACEMENT
+        && zu.abs() < RUNAWAY_DISPLACEMENT
+        && vs.abs() < RUNAWAY_VELOCITY
+        && vu.abs() < RUNAWAY_VELOCITY
+}
+
 /// Multi-threaded CPU engine.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct CpuEngine {
@@ -83,11 +94,7 @@ pub fn simulate<T: Float>(sys: &System<T>, job: &Job) -> VariantResult {
         let zu = s[idx::ZU].to_f64().unwrap_or(f64::NAN);
         let vs = s[idx::VS].to_f64().unwrap_or(f64::NAN);
         let vu = s[idx::VU].to_f64().unwrap_or(f64::NAN);
-        let ok = zs.abs() < RUNAWAY_DISPLACEMENT
-            && zu.abs() < RUNAWAY_DISPLACEMENT
-            && vs.abs() < RUNAWAY_VELOCITY
-            && vu.abs() < RUNAWAY_VELOCITY
-            && s.iter().all(|v| v.is_finite());
+        let ok = within_runaway_limits(zs, zu, vs, vu) && s.iter().all(|v| v.is_finite());
         if !ok {
             diverged_at = Some((n + 1) as f64 * job.dt);
             break;

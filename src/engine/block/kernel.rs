@@ -33,7 +33,7 @@ use super::lanes::{Real, Simd, Vx};
 use super::observe::LaneObservers;
 use super::params::{LaneHinges, Params};
 use super::road::{RoadGen, StepRoad};
-use crate::engine::cpu::{RUNAWAY_DISPLACEMENT, RUNAWAY_VELOCITY};
+use crate::engine::cpu::{within_runaway_limits, RUNAWAY_DISPLACEMENT, RUNAWAY_VELOCITY};
 
 /// Rotations are re-anchored exactly every this many steps (rounded up to a multiple of the
 /// decimation).
@@ -505,13 +505,14 @@ impl<E: Real, const N: usize> State<E, N> {
     }
 
     fn lane_ok(&self, i: usize) -> bool {
-        self.zs[i].to_f64().abs() < RUNAWAY_DISPLACEMENT
-            && self.zu[i].to_f64().abs() < RUNAWAY_DISPLACEMENT
-            && self.vs[i].to_f64().abs() < RUNAWAY_VELOCITY
-            && self.vu[i].to_f64().abs() < RUNAWAY_VELOCITY
-            && [self.zs[i], self.vs[i], self.zu[i], self.vu[i], self.fh[i]]
-                .iter()
-                .all(|v| v.is_finite())
+        within_runaway_limits(
+            self.zs[i].to_f64(),
+            self.zu[i].to_f64(),
+            self.vs[i].to_f64(),
+            self.vu[i].to_f64(),
+        ) && [self.zs[i], self.vs[i], self.zu[i], self.vu[i], self.fh[i]]
+            .iter()
+            .all(|v| v.is_finite())
     }
 
     fn zero_lane(&mut self, i: usize) {

@@ -90,9 +90,15 @@ impl BlockEngine {
     /// The engine's name and its block size (`block-f64-avx512, 8-lane blocks`).
     pub fn label(&self) -> String {
         let lanes = match (self.blocks, self.precision, self.isa) {
-            (Blocks::Register, Precision::F64, Isa::Avx512) => "8-lane".to_string(),
-            (Blocks::Register, Precision::F64, Isa::Avx2) => "4-lane".to_string(),
-            (Blocks::Register, Precision::F64, Isa::Portable) => "2-lane".to_string(),
+            (Blocks::Register, Precision::F64, Isa::Avx512) => {
+                format!("{LANES_REGISTER_AVX512_F64}-lane")
+            }
+            (Blocks::Register, Precision::F64, Isa::Avx2) => {
+                format!("{LANES_REGISTER_AVX2_F64}-lane")
+            }
+            (Blocks::Register, Precision::F64, Isa::Portable) => {
+                format!("{LANES_REGISTER_PORTABLE_F64}-lane")
+            }
             (Blocks::Auto, ..) => "auto-size".to_string(),
             _ => format!("{}-lane", self.lanes()),
         };
@@ -135,6 +141,12 @@ pub const LANES_AVX2_F32: usize = 32;
 pub const LANES_PORTABLE_F64: usize = 8;
 /// Lanes per block, portable, f32.
 pub const LANES_PORTABLE_F32: usize = 16;
+/// Lanes of a one-register block ([`Blocks::Register`]), AVX-512, f64.
+pub const LANES_REGISTER_AVX512_F64: usize = 8;
+/// Lanes of a one-register block, AVX2, f64.
+pub const LANES_REGISTER_AVX2_F64: usize = 4;
+/// Lanes of a one-register block, portable, f64 (two scalars interleaved).
+pub const LANES_REGISTER_PORTABLE_F64: usize = 2;
 
 impl super::Engine for BlockEngine {
     fn name(&self) -> String {
@@ -158,14 +170,16 @@ impl super::Engine for BlockEngine {
         Ok(match (p, self.isa) {
             #[cfg(target_arch = "x86_64")]
             (Precision::F64, Isa::Avx512) if small => {
-                run_with::<Avx512D, Avx512D, { Avx512D::W }, isa::Avx512>(jobs, p)
+                run_with::<Avx512D, Avx512D, LANES_REGISTER_AVX512_F64, isa::Avx512>(jobs, p)
             }
             #[cfg(target_arch = "x86_64")]
             (Precision::F64, Isa::Avx2) if small => {
-                run_with::<Avx2D, Avx2D, { Avx2D::W }, isa::Avx2>(jobs, p)
+                run_with::<Avx2D, Avx2D, LANES_REGISTER_AVX2_F64, isa::Avx2>(jobs, p)
             }
             (Precision::F64, Isa::Portable) if small => {
-                run_with::<X2<Scalar<f64>>, Scalar<f64>, 2, isa::Portable>(jobs, p)
+                run_with::<X2<Scalar<f64>>, Scalar<f64>, LANES_REGISTER_PORTABLE_F64, isa::Portable>(
+                    jobs, p,
+                )
             }
             #[cfg(target_arch = "x86_64")]
             (Precision::F64, Isa::Avx512) => {
