@@ -302,17 +302,26 @@ parameter = \"excitation.frequency\"
 values = [2.0, 5.0, 9.0]
 "
     );
-    let mut all = jobs(
+    let base = jobs(
         &bilinear("stiffness = 200000.0\nlift_off = false", &tail),
         None,
     );
-    for j in &mut all {
-        j.dt = 0.002;
-        j.steps = 2000;
-        j.measure_start = 2.0;
-        j.decimation = 1;
+    // measured after the runaway, and from the start (the runaway inside the first buffer of
+    // samples: the block's lanes stop observing together no more)
+    for (measure_start, decimation) in [(2.0, 1), (0.0, 4)] {
+        let mut all = base.clone();
+        for j in &mut all {
+            j.dt = 0.002;
+            j.steps = 2000;
+            j.measure_start = measure_start;
+            j.decimation = decimation;
+        }
+        diverging_block_agrees(&all);
     }
-    for (name, got, want) in run_both(&all, Precision::F64) {
+}
+
+fn diverging_block_agrees(all: &[Job]) {
+    for (name, got, want) in run_both(all, Precision::F64) {
         let diverged: Vec<Option<f64>> = want.iter().map(|r| r.outcome.diverged_at).collect();
         assert_eq!(
             diverged.iter().filter(|d| d.is_some()).count(),
@@ -321,6 +330,8 @@ values = [2.0, 5.0, 9.0]
         );
         for (a, b) in got.iter().zip(&want) {
             assert_eq!(a.outcome, b.outcome, "{name}");
+            // the samples a lane observed before it ran away, and no more
+            assert_eq!(a.observers.stats.count, b.observers.stats.count, "{name}");
         }
         let keep: Vec<usize> = (0..want.len())
             .filter(|&i| want[i].outcome.diverged_at.is_none())

@@ -20,7 +20,7 @@
 //! displacement reaches 10 m, a velocity 1e3 m/s, or a state is not finite. Here every step
 //! compares `max(|z_M|, |z_m|)` and `max(|ż_M|, |ż_m|)` with the limits into a flag (no branch);
 //! after each chunk of
-//! [`CHECK_SUBS`] × [`ANCHOR_STEPS`] steps a lane whose maxima crossed the limits or whose state is
+//! [`CHECK_SUBS_LONG`] × [`ANCHOR_STEPS`] steps ([`CHECK_SUBS`] × with Welch observers) a lane whose maxima crossed the limits or whose state is
 //! not finite (NaN and ∞ persist through the equations) makes the block run the chunk again from
 //! a snapshot with the exact per-step check, so the step reported is the reference's.
 //!
@@ -38,8 +38,12 @@ use crate::engine::cpu::{within_runaway_limits, RUNAWAY_DISPLACEMENT, RUNAWAY_VE
 /// Rotations are re-anchored exactly every this many steps (rounded up to a multiple of the
 /// decimation).
 pub const ANCHOR_STEPS: u64 = 256;
-/// Sub-chunks per divergence check (and snapshot).
+/// Sub-chunks per divergence check (and snapshot) of a block with Welch observers: their
+/// samples are staged until the chunk is accepted, so its length bounds that memory.
 pub const CHECK_SUBS: u64 = 4;
+/// Sub-chunks per divergence check (and snapshot) of the other blocks: fewer snapshots (a
+/// copy of the block's lanes and sums each), longer replays of a flagged chunk (rare).
+pub const CHECK_SUBS_LONG: u64 = 16;
 
 /// The lanes `u W .. (u + 1) W` of an array, as a register of `S`.
 macro_rules! lanes {
@@ -76,6 +80,25 @@ pub struct Forces<S: Simd> {
     pub acc_s: Vx<S>,
     /// Unsprung acceleration (m/s²).
     pub acc_u: Vx<S>,
+}
+
+/// Dynamic tire force `ΔF_t = max(k_t (z_r - z_m) + c_t (ż_r - ż_m), -W)` (N) of chunk `u`
+/// at state `s` and road `(z_r, ż_r)`, as [`forces`] gives it.
+#[inline(always)]
+pub fn tire_force<S: Simd, const N: usize, const TC: bool>(
+    p: &Params<S::E, N>,
+    u: usize,
+    s: &St<S>,
+    zr: Vx<S>,
+    vr: Vx<S>,
+) -> Vx<S> {
+    let kdz = lanes!(p.tire_stiffness, u) * (zr - s.zu);
+    let ft = if TC {
+        lanes!(p.tire_damping, u).mad(vr - s.vu, kdz)
+    } else {
+        kdz
+    };
+    ft.max(lanes!(p.tire_floor, u))
 }
 
 /// `c + s_a x + Σ Δs max(x, x_k) + Σ Δs' min(x, x_k)` (see [`super::params`]) for chunk `u`,
@@ -137,13 +160,7 @@ pub fn forces<
 ) -> Forces<S> {
     let defl = s.zu - s.zs;
     let vc = s.vu - s.vs;
-    let kdz = lanes!(p.tire_stiffness, u) * (zr - s.zu);
-    let ft = if TC {
-        lanes!(p.tire_damping, u).mad(vr - s.vu, kdz)
-    } else {
-        kdz
-    };
-    let ft = ft.max(lanes!(p.tire_floor, u));
+    let ft = tire_force::<S, N, TC>(p, u, s, zr, vr);
     let (fs, fd) = if !GEN {
         let vcl = vc
             .max(lanes!(p.damper_knee_neg, u))
@@ -291,14 +308,14 @@ fn step_simple<S: Simd, const N: usize, const TC: bool>(
     let x0 = s.zu - s.zs;
     let w0 = s.vu - s.vs;
     let (as1, au1, t1) = k.acc::<TC>(x0, w0, s.zu, s.vu, r0);
-    let r_mid = road_term::<S, N, false>(p, pu, u, &r.z_mid, &r.v_mid);
+    let r_mid = road_term::<S, N, false, TC>(p, pu, u, &r.z_mid, &r.v_mid);
     let vu2 = c.hh.mad(au1, s.vu);
     let w2 = k.half_ratio_m1.mad(as1, c.hh.mad(t1, w0));
     let (as2, au2, t2) = k.acc::<TC>(c.hh.mad(w0, x0), w2, c.hh.mad(s.vu, s.zu), vu2, r_mid);
     let vu3 = c.hh.mad(au2, s.vu);
     let w3 = k.half_ratio_m1.mad(as2, c.hh.mad(t2, w0));
     let (as3, au3, t3) = k.acc::<TC>(c.hh.mad(w2, x0), w3, c.hh.mad(vu2, s.zu), vu3, r_mid);
-    let r_end = road_term::<S, N, false>(p, pu, u, &r.z_end, &r.v_end);
+    let r_end = road_term::<S, N, false, TC>(p, pu, u, &r.z_end, &r.v_end);
     let vu4 = if TC { c.h.mad(au3, s.vu) } else { s.vu };
     let (as4, au4, _) = k.acc::<TC>(
         c.h.mad(w3, x0),
@@ -375,7 +392,7 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
     let x0 = s.zu - s.zs;
     let w0 = s.vu - s.vs;
     let (as1, au1, d1) = acc_general::<S, N, HY, FR>(p, pu, x0, w0, s.zu, s.vu, s.fh, r0);
-    let r_mid = road_term::<S, N, true>(p, pu, u, &r.z_mid, &r.v_mid);
+    let r_mid = road_term::<S, N, true, true>(p, pu, u, &r.z_mid, &r.v_mid);
     let vu2 = c.hh.mad(au1, s.vu);
     let w2 = c.hh.mad(au1 - as1, w0);
     let fh2 = if HY { c.hh.mad(d1, s.fh) } else { zero };
@@ -402,7 +419,7 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
         fh3,
         r_mid,
     );
-    let r_end = road_term::<S, N, true>(p, pu, u, &r.z_end, &r.v_end);
+    let r_end = road_term::<S, N, true, true>(p, pu, u, &r.z_end, &r.v_end);
     let fh4 = if HY { c.h.mad(d3, s.fh) } else { zero };
     let (as4, au4, d4) = acc_general::<S, N, HY, FR>(
         p,
@@ -431,9 +448,10 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
 }
 
 /// The kernel's road term at a road state (`z_r`, `ż_r`) of chunk `u`: `k_t' z_r + c_t' ż_r`
-/// (per unit unsprung mass, simple profile) or `k_t z_r + c_t ż_r` (N, general).
+/// (per unit unsprung mass, simple profile; `k_t' z_r` without tire damping, `TC` false) or
+/// `k_t z_r + c_t ż_r` (N, general).
 #[inline(always)]
-pub fn road_term<S: Simd, const N: usize, const GEN: bool>(
+pub fn road_term<S: Simd, const N: usize, const GEN: bool, const TC: bool>(
     p: &Params<S::E, N>,
     pu: usize,
     u: usize,
@@ -442,8 +460,10 @@ pub fn road_term<S: Simd, const N: usize, const GEN: bool>(
 ) -> Vx<S> {
     if GEN {
         lanes!(p.tire_damping, pu).mad(lanes!(*v, u), lanes!(p.tire_stiffness, pu) * lanes!(*z, u))
-    } else {
+    } else if TC {
         lanes!(p.u_damping, pu).mad(lanes!(*v, u), lanes!(p.u_tire, pu) * lanes!(*z, u))
+    } else {
+        lanes!(p.u_tire, pu) * lanes!(*z, u)
     }
 }
 
@@ -464,6 +484,27 @@ pub struct Fixed<E, const N: usize> {
     pub dec: u64,
     /// Steps per anchor (a multiple of `dec`).
     pub sub: u64,
+    /// Samples (`done` counts) `from ..= to` that every lane still running observes:
+    /// `(max first_obs, min steps)`.
+    pub obs_all: (u64, u64),
+    /// Samples outside `from ..= to` no lane observes: `(min first_obs, max steps)`.
+    pub obs_any: (u64, u64),
+}
+
+impl<E, const N: usize> Fixed<E, N> {
+    /// [`Fixed::obs_all`] and [`Fixed::obs_any`] of lanes with these steps and first
+    /// observed samples.
+    pub fn observed_ranges(steps: &[u64; N], first_obs: &[u64; N]) -> ((u64, u64), (u64, u64)) {
+        let all = (
+            first_obs.iter().copied().max().unwrap_or(0),
+            steps.iter().copied().min().unwrap_or(0),
+        );
+        let any = (
+            first_obs.iter().copied().min().unwrap_or(0),
+            steps.iter().copied().max().unwrap_or(0),
+        );
+        (all, any)
+    }
 }
 
 /// The state of a block's lanes, `[z_M, ż_M, z_m, ż_m, F_h]` (SI units as in [`St`]).
@@ -549,6 +590,8 @@ pub struct Lanes<E, const N: usize> {
     pub tripped: bool,
     /// Not diverged.
     pub alive: [bool; N],
+    /// Every lane of `alive` (none diverged yet).
+    pub all_alive: bool,
     /// Steps done when the lane diverged.
     pub diverged: [Option<u64>; N],
 }
@@ -600,8 +643,12 @@ pub fn span<
         let done = n + 1;
         if to_anchor == 0 {
             ln.road.anchor(n, fx.dt);
+            // the basis only where a sample up to the next anchor may be observed (the
+            // samples before are skipped; the first anchor of the window sets it exactly)
             if let Some(h) = &mut ln.obs.harmonic {
-                h.basis.anchor((n + to_sample) as f64 * fx.dt);
+                if n + fx.sub >= fx.obs_any.0 {
+                    h.basis.anchor((n + to_sample) as f64 * fx.dt);
+                }
             }
             to_anchor = fx.sub;
         }
@@ -629,6 +676,7 @@ pub fn span<
             for i in 0..N {
                 if ln.alive[i] && done <= fx.steps[i] && !ln.st.lane_ok(i) {
                     ln.alive[i] = false;
+                    ln.all_alive = false;
                     ln.diverged[i] = Some(done);
                     ln.st.zero_lane(i);
                 }
@@ -659,11 +707,21 @@ fn take_sample<
     ln: &mut Lanes<S::E, N>,
     done: u64,
 ) {
-    let m = observing(fx, ln, done);
-    if m.iter().all(|&b| b == 0) {
-        ln.obs.skip_sample::<D>();
-        return;
-    }
+    // every lane observes (the common case: one window for the whole block), or some, or none
+    let every = ln.all_alive && (fx.obs_all.0..=fx.obs_all.1).contains(&done);
+    let m = if every {
+        None
+    } else {
+        let m = (fx.obs_any.0..=fx.obs_any.1)
+            .contains(&done)
+            .then(|| observing(fx, ln, done))
+            .filter(|m| m.iter().any(|&b| b != 0));
+        if m.is_none() {
+            ln.obs.skip_sample::<D>();
+            return;
+        }
+        m
+    };
     // the road now: the end of the last step (or the start at t = 0)
     let (z, v) = if done == 0 {
         (&ln.road_z, &ln.road_v)
@@ -678,16 +736,24 @@ fn take_sample<
         } else {
             Vx::splat(S::E::ZERO)
         };
-        let f = forces::<S, N, GEN, HY, FR, TC>(&fx.p, u, &s, zr, vr);
+        // only the values some sum reads (the damper only for the accelerations and its force)
+        let need = ln.obs.need;
+        let v = if need[3] || need[4] || need[7] {
+            let f = forces::<S, N, GEN, HY, FR, TC>(&fx.p, u, &s, zr, vr);
+            [zr, s.zs, s.zu, f.acc_s, f.acc_u, f.defl, f.ft, f.fd]
+        } else {
+            let ft = tire_force::<S, N, TC>(&fx.p, u, &s, zr, vr);
+            let zero = Vx::splat(S::E::ZERO);
+            [zr, s.zs, s.zu, zero, zero, s.zu - s.zs, ft, zero]
+        };
         let slot = ln.obs.slot();
-        for (k, x) in [zr, s.zs, s.zu, f.acc_s, f.acc_u, f.defl, f.ft, f.fd]
-            .into_iter()
-            .enumerate()
-        {
-            x.store(&mut slot[k], u);
+        for (k, x) in v.into_iter().enumerate() {
+            if need[k] {
+                x.store(&mut slot[k], u);
+            }
         }
     }
-    ln.obs.commit::<D>(&m);
+    ln.obs.commit::<D>(m.as_ref());
 }
 
 /// After a chunk that started at step `n0`: does a lane still running need the exact replay?

@@ -32,7 +32,7 @@ use crate::excitation::Excitation;
 use crate::model::{Response, System};
 use crate::observe::{Observers, SpectralObserver};
 use isa::Target;
-use kernel::{Fixed, Lanes, State, ANCHOR_STEPS, CHECK_SUBS};
+use kernel::{Fixed, Lanes, State, ANCHOR_STEPS, CHECK_SUBS, CHECK_SUBS_LONG};
 #[cfg(target_arch = "x86_64")]
 use lanes::{Avx2D, Avx2S, Avx512D, Avx512S};
 use lanes::{Real, Scalar, Simd, Vx, X2};
@@ -386,7 +386,10 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
     let wheel_load = p.wheel_load.map(Real::to_f64);
     let contact_threshold = p.contact_threshold.map(Real::to_f64);
     let sub = dec * ANCHOR_STEPS.div_ceil(dec);
+    let (obs_all, obs_any) = Fixed::<E<S>, N>::observed_ranges(&steps, &first_obs);
     let fx = Fixed {
+        obs_all,
+        obs_any,
         p,
         steps,
         first_obs,
@@ -452,21 +455,23 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
         }),
         tripped: false,
         alive: [true; N],
+        all_alive: true,
         diverged: [None; N],
     };
     for u in 0..N / S::W {
         let (z, v) = (&ln.road_z, &ln.road_v);
-        let r: Vx<S> = if profile.general {
-            kernel::road_term::<S, N, true>(&fx.p, u, u, z, v)
-        } else {
-            kernel::road_term::<S, N, false>(&fx.p, u, u, z, v)
+        let r: Vx<S> = match (profile.general, profile.tire_damping) {
+            (true, _) => kernel::road_term::<S, N, true, true>(&fx.p, u, u, z, v),
+            (false, true) => kernel::road_term::<S, N, false, true>(&fx.p, u, u, z, v),
+            (false, false) => kernel::road_term::<S, N, false, false>(&fx.p, u, u, z, v),
         };
         r.store(&mut ln.road_term, u);
     }
     // one set of parameters for every lane (a map over the excitation only)?
     let uniform = (1..idx.len()).all(|i| jobs[idx[i]].system == jobs[idx[0]].system);
     let last = fx.steps.iter().copied().max().unwrap_or(0);
-    let chunk = sub * CHECK_SUBS;
+    let welch = spectral.iter().any(Option::is_some);
+    let chunk = sub * if welch { CHECK_SUBS } else { CHECK_SUBS_LONG };
     let mut n = 0;
     while n < last {
         let n1 = (n + chunk).min(last);

@@ -83,7 +83,8 @@ struct Buffer<E, const N: usize> {
     y: Box<[[[E; N]; SAMPLED]; BUFFER]>,
     /// `phi[i - 1][j]`: `φ_i` of sample `j`.
     phi: Vec<[[f64; N]; BUFFER]>,
-    /// Observing lanes (1) per sample.
+    /// Observing lanes (1) per sample; not written while every lane observes every buffered
+    /// sample (`full`).
     mask: Box<[[u64; N]; BUFFER]>,
     /// Every lane observed every buffered sample.
     full: bool,
@@ -110,6 +111,10 @@ pub struct LaneObservers<E, const N: usize> {
     contact: [f64; N],
     /// Responses whose statistics and projections are accumulated (the others stay NaN).
     active: [bool; RESPONSES],
+    /// The sampled values ([`SAMPLED`]) some sum reads: the road, the deflection and the
+    /// tire force always (the road's fit, the bump and lift-off counts), the others for the
+    /// active responses, the histogram and the Welch observers. The kernel stores only these.
+    pub need: [bool; SAMPLED],
     /// Samples (road, then the responses, in f64) waiting for lane `i`'s Welch observer, for
     /// the lanes that have one (`None` for the others). They stay here until the chunk they
     /// belong to is accepted ([`LaneObservers::drain_spectra`]): a replayed chunk replays them.
@@ -140,6 +145,16 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
     /// Fresh observers.
     pub fn new(s: ObserverSetup<N>) -> Self {
         let nb = s.harmonic.map(|(_, k)| 2 * k.max(1)).unwrap_or(0);
+        let spectral = s.spectral.iter().any(|&on| on);
+        let mut need = [spectral; SAMPLED];
+        // road (harmonic fit of the road), deflection (bump counts, histogram), tire force
+        // (lift-off counts)
+        for k in [0, 5, 6] {
+            need[k] = true;
+        }
+        for (c, &(k, _)) in SOURCE.iter().enumerate().skip(1) {
+            need[k] |= s.active[c - 1];
+        }
         Self {
             min: [[f64::INFINITY; N]; RESPONSES],
             max: [[f64::NEG_INFINITY; N]; RESPONSES],
@@ -175,6 +190,7 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
             wheel_load: s.wheel_load,
             contact: s.contact,
             active: s.active,
+            need,
             pending: s.spectral.iter().map(|&on| on.then(Vec::new)).collect(),
         }
     }
@@ -193,14 +209,24 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
         &mut self.buf.y[self.buf.len]
     }
 
-    /// Takes the sample in [`LaneObservers::slot`] for the lanes of `m` (1): its harmonic
-    /// basis (the reference's angle addition, `(k+1)θ` from `kθ` and `θ`); folds the buffer in
-    /// when it is full.
+    /// Takes the sample in [`LaneObservers::slot`] for the lanes of `m` (1; every lane when
+    /// `None`): its harmonic basis (the reference's angle addition, `(k+1)θ` from `kθ` and
+    /// `θ`); folds the buffer in when it is full.
     #[inline(always)]
-    pub fn commit<D: Simd<E = f64>>(&mut self, m: &[u64; N]) {
+    pub fn commit<D: Simd<E = f64>>(&mut self, m: Option<&[u64; N]>) {
         let j = self.buf.len;
-        self.buf.mask[j] = *m;
-        self.buf.full &= m.iter().all(|&b| b != 0);
+        match m {
+            None if self.buf.full => {}
+            None => self.buf.mask[j] = [1; N],
+            Some(m) => {
+                if self.buf.full {
+                    // the masks of the samples before, not written while every lane observed
+                    self.buf.mask[..j].fill([1; N]);
+                }
+                self.buf.mask[j] = *m;
+                self.buf.full &= m.iter().all(|&b| b != 0);
+            }
+        }
         if let Some(h) = &mut self.harmonic {
             let phi = &mut self.buf.phi;
             for u in 0..N / D::W {
@@ -424,11 +450,11 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
     /// value formed in f64 as the reference forms it.
     fn stage_spectra(&mut self) {
         for j in 0..self.buf.len {
-            let m = &self.buf.mask[j];
+            let (m, full) = (&self.buf.mask[j], self.buf.full);
             let y = &self.buf.y[j];
             for (i, p) in self.pending.iter_mut().enumerate() {
                 let Some(p) = p else { continue };
-                if m[i] == 0 {
+                if !full && m[i] == 0 {
                     continue;
                 }
                 p.push(std::array::from_fn(|c| {
@@ -466,10 +492,10 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
             return;
         };
         for j in 0..self.buf.len {
-            let m = &self.buf.mask[j];
+            let (m, full) = (&self.buf.mask[j], self.buf.full);
             let defl = &self.buf.y[j][5];
             for i in 0..N {
-                if m[i] == 0 {
+                if !full && m[i] == 0 {
                     continue;
                 }
                 let v = defl[i].to_f64();

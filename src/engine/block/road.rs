@@ -282,15 +282,27 @@ impl<const N: usize> RoadGen<N> {
                     let s_mid = s * hc + c * hs;
                     let s_end = s * fc + c * fs;
                     let c_end = c * fc - s * fs;
-                    for i in grp.lanes.clone() {
-                        out.z_mid[i] = E::from_f64(g.amplitude[i] * s_mid);
-                        out.z_end[i] = E::from_f64(g.amplitude[i] * s_end);
+                    // slices rather than indices: no bounds checks, one vector loop
+                    let r = grp.lanes.clone();
+                    let amp = &g.amplitude[r.clone()];
+                    for ((m, e), &a) in out.z_mid[r.clone()]
+                        .iter_mut()
+                        .zip(&mut out.z_end[r.clone()])
+                        .zip(amp)
+                    {
+                        *m = E::from_f64(a * s_mid);
+                        *e = E::from_f64(a * s_end);
                     }
                     if TC {
                         let c_mid = c * hc - s * hs;
-                        for i in grp.lanes.clone() {
-                            out.v_mid[i] = E::from_f64(g.amplitude_velocity[i] * c_mid);
-                            out.v_end[i] = E::from_f64(g.amplitude_velocity[i] * c_end);
+                        let amp = &g.amplitude_velocity[r.clone()];
+                        for ((m, e), &a) in out.v_mid[r.clone()]
+                            .iter_mut()
+                            .zip(&mut out.v_end[r])
+                            .zip(amp)
+                        {
+                            *m = E::from_f64(a * c_mid);
+                            *e = E::from_f64(a * c_end);
                         }
                     }
                     grp.s = s_end;
@@ -385,6 +397,11 @@ impl<const N: usize> Basis<N> {
     /// Sets the next sample to time `t` (s) exactly.
     pub fn anchor(&mut self, t: f64) {
         for i in 0..N {
+            if i > 0 && self.frequency[i].to_bits() == self.frequency[i - 1].to_bits() {
+                // lanes of one frequency (a stepped-sine map sorted by frequency): one sin_cos
+                (self.s[i], self.c[i]) = (self.s[i - 1], self.c[i - 1]);
+                continue;
+            }
             let cycles = self.frequency[i] * t;
             let (s, c) = (TAU * (cycles - cycles.floor())).sin_cos();
             self.s[i] = s;
