@@ -27,7 +27,9 @@
 //! **Layout.** A block's lanes live in memory as structure of arrays (`[E; N]` per quantity);
 //! every step walks them in register-wide chunks of `W` lanes (8 f64 with AVX-512). One chunk's
 //! step keeps its whole state in registers, and the chunks of a step are independent, so the
-//! out-of-order core overlaps them and hides the latency of the RK4 stages.
+//! out-of-order core overlaps them and hides the latency of the RK4 stages (the simple
+//! profile's step, about 100 instructions; the general profile's, about 450, fills the
+//! out-of-order window by itself: see `docs/cpu-engine.md`).
 
 use super::lanes::{Real, Simd, Vx};
 use super::observe::LaneObservers;

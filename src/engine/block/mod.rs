@@ -1,6 +1,6 @@
 //! The block engine: variants in lanes.
 //!
-//! Jobs are sorted into blocks of `N` lanes (32 f64 lanes with AVX-512: four `zmm` registers per
+//! Jobs are sorted into blocks of `N` lanes (64 f64 lanes with AVX-512: eight `zmm` registers per
 //! quantity) that share the time step, the output decimation, the observer layout and the
 //! kernel profile; each block integrates all its lanes together with one instruction stream
 //! ([`kernel`]), the road comes from rotation recurrences instead of `sin`/`cos` calls
