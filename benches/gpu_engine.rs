@@ -12,22 +12,14 @@ use frfsweep::run;
 use frfsweep::sweep::SweepFile;
 use std::time::Duration;
 
-const BILINEAR: &str = r#"name = "bench-bilinear"
-[vehicle]
-sprung_mass = 300.0
-unsprung_mass = 40.0
-[spring]
-kind = "linear"
-rate = 25000.0
-[damper]
-kind = "bilinear"
-c_low = 2800.0
-c_high = 1440.0
-knee_velocity = 0.2
-[tire]
-stiffness = 200000.0
-damping = 0.0
-lift_off = true
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+/// The bilinear map's car with a stepped sine (1 s settling, 1 s fitted, 5 harmonics).
+fn bilinear() -> String {
+    format!(
+        r#"name = "bench-bilinear"
+{}
 [excitation]
 kind = "stepped-sine"
 amplitude = 0.01
@@ -40,7 +32,10 @@ harmonics = 5
 [integration]
 dt = 0.00025
 output_rate = 1000.0
-"#;
+"#,
+        common::bilinear_car("stiffness = 200000.0\ndamping = 0.0\nlift_off = true")
+    )
+}
 
 /// `n` jobs of the file's one variant with amplitudes 1-50 mm and frequencies 0.5-30 Hz spread
 /// over a grid, each `steps` steps long (half settling, half fitted).
@@ -94,10 +89,7 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(100))
         .measurement_time(Duration::from_secs(2));
-    let models = [
-        ("bilinear", BILINEAR.to_string()),
-        ("nonlinear", default_model()),
-    ];
+    let models = [("bilinear", bilinear()), ("nonlinear", default_model())];
     for (name, text) in &models {
         for &(n, steps) in &[(1024usize, 4_000u64), (16_384, 400), (131_072, 64)] {
             let js = jobs(text, n, steps);

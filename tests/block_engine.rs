@@ -6,30 +6,13 @@ use frfsweep::engine::{CpuEngine, Engine, Job, Precision, VariantResult};
 use frfsweep::observe::Observers;
 use frfsweep::sweep::SweepFile;
 
+mod common;
+
 /// The bilinear quarter car of the benchmark map; `tail` sets excitation, integration, axes.
 fn bilinear(tire: &str, tail: &str) -> String {
     format!(
-        r#"name = "block-test"
-
-[vehicle]
-sprung_mass = 300.0
-unsprung_mass = 40.0
-
-[spring]
-kind = "linear"
-rate = 25000.0
-
-[damper]
-kind = "bilinear"
-c_low = 2800.0
-c_high = 1440.0
-knee_velocity = 0.2
-
-[tire]
-{tire}
-
-{tail}
-"#
+        "name = \"block-test\"\n\n{}\n{tail}\n",
+        common::bilinear_car(tire)
     )
 }
 
@@ -163,9 +146,10 @@ log_range = { from = 0.7, to = 25.0, steps = 21 }
         &format!("{SINE_TAIL}{axes}"),
     )
     .replace(
-        "kind = \"bilinear\"\nc_low = 2800.0\nc_high = 1440.0\nknee_velocity = 0.2",
+        common::BILINEAR_DAMPER,
         "kind = \"linear\"\ncoefficient = 1500.0",
     );
+    assert!(linear.contains("coefficient = 1500.0"), "{linear}");
     all.extend(jobs(&linear, None));
     for (name, got, want) in run_both(&all, Precision::F64) {
         let (mut g, mut s, mut ph): (f64, f64, f64) = (0.0, 0.0, 0.0);

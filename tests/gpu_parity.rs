@@ -2,6 +2,7 @@
 //! reference: a bilinear stepped-sine map and chirps through the linear and the full nonlinear
 //! model.
 
+mod common;
 mod gpu_support;
 
 use frfsweep::engine::mirror_f32::MirrorF32Engine;
@@ -14,28 +15,11 @@ use gpu_support::{median, rel};
 /// A small version of `sweeps/bench-bilinear-map.toml`: the same car, damper, time step and
 /// fixed 100,000 steps (12.5 s settle + 12.5 s fitted), `amps` amplitudes × `freqs` frequencies.
 fn bilinear_map(amps: usize, freqs: usize) -> String {
+    let car = common::bilinear_car("stiffness = 200000.0\ndamping = 0.0\nlift_off = true");
     format!(
         r#"name = "bilinear-map-small"
 
-[vehicle]
-sprung_mass = 300.0
-unsprung_mass = 40.0
-
-[spring]
-kind = "linear"
-rate = 25000.0
-
-[damper]
-kind = "bilinear"
-c_low = 2800.0
-c_high = 1440.0
-knee_velocity = 0.2
-
-[tire]
-stiffness = 200000.0
-damping = 0.0
-lift_off = true
-
+{car}
 [excitation]
 kind = "stepped-sine"
 amplitude = 0.01
@@ -223,25 +207,6 @@ histogram = {{ bins = 40, min = -0.1, max = 0.1 }}
     )
 }
 
-const LINEAR: &str = r#"
-[vehicle]
-sprung_mass = 300.0
-unsprung_mass = 40.0
-
-[spring]
-kind = "linear"
-rate = 25000.0
-
-[damper]
-kind = "linear"
-coefficient = 1500.0
-
-[tire]
-stiffness = 200000.0
-damping = 0.0
-lift_off = false
-"#;
-
 /// The default sweep's vehicle: table spring with every stop, asymmetric table damper with
 /// hysteresis and friction, tire damping and lift-off.
 fn default_vehicle() -> String {
@@ -333,7 +298,7 @@ fn chirp_parity(model: &str, hist_tol: f64, stat_tol: f64) {
 fn linear_chirp_histories_agree_between_engines() {
     // a linear, well-damped system: measured at most 5e-7 (mirror) and 2e-6 (f64) of the peak;
     // the bounds are 20x and 50x that
-    chirp_parity(LINEAR, 1e-5, 1e-5);
+    chirp_parity(&common::linear_car(), 1e-5, 1e-5);
 }
 
 #[test]

@@ -1,13 +1,11 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code)]
 
-/// A small, fully linear sweep file (linear spring and damper, bonded tire without damping):
-/// the model of the paper's eq. (6). `extra` is appended (axes, outputs).
-pub fn linear_sweep(excitation: &str, extra: &str) -> String {
+/// The `[vehicle]` to `[tire]` tables of the test car (M 300 kg, m 40 kg, linear spring
+/// 25 kN/m) with the damper table `damper` and the tire table `tire`.
+pub fn car(damper: &str, tire: &str) -> String {
     format!(
-        r#"name = "linear-test"
-
-[vehicle]
+        r#"[vehicle]
 sprung_mass = 300.0
 unsprung_mass = 40.0
 
@@ -16,14 +14,29 @@ kind = "linear"
 rate = 25000.0
 
 [damper]
-kind = "linear"
-coefficient = 1500.0
+{damper}
 
 [tire]
-stiffness = 200000.0
-damping = 0.0
-lift_off = false
+{tire}
+"#
+    )
+}
 
+/// The fully linear car: linear damper 1500 N s/m, bonded tire 200 kN/m without damping (the
+/// model of the paper's eq. (6)).
+pub fn linear_car() -> String {
+    car(
+        "kind = \"linear\"\ncoefficient = 1500.0",
+        "stiffness = 200000.0\ndamping = 0.0\nlift_off = false",
+    )
+}
+
+/// A small, fully linear sweep file ([`linear_car`]). `extra` is appended (axes, outputs).
+pub fn linear_sweep(excitation: &str, extra: &str) -> String {
+    format!(
+        r#"name = "linear-test"
+
+{}
 [excitation]
 {excitation}
 
@@ -32,9 +45,20 @@ dt = 0.00025
 output_rate = 1000.0
 
 {extra}
-"#
+"#,
+        linear_car()
     )
 }
+
+/// The quarter car of `sweeps/bench-bilinear-map.toml` (bilinear damper 2800 / 1440 N s/m
+/// below / above its 0.2 m/s knee) with the tire table `tire`.
+pub fn bilinear_car(tire: &str) -> String {
+    car(BILINEAR_DAMPER, tire)
+}
+
+/// The damper table of [`bilinear_car`], for tests that swap it for another.
+pub const BILINEAR_DAMPER: &str =
+    "kind = \"bilinear\"\nc_low = 2800.0\nc_high = 1440.0\nknee_velocity = 0.2";
 
 /// Relative difference `|a - b| / |b|`.
 pub fn rel(a: f64, b: f64) -> f64 {
