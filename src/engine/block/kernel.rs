@@ -19,10 +19,10 @@
 //! **Divergence.** The scalar engine stops a variant at the first step after which a
 //! displacement reaches 10 m, a velocity 1e3 m/s, or a state is not finite. Here every step
 //! compares `max(|z_M|, |z_m|)` and `max(|ż_M|, |ż_m|)` with the limits into a flag (no branch);
-//! after each chunk of
-//! [`CHECK_SUBS_LONG`] × [`ANCHOR_STEPS`] steps ([`CHECK_SUBS`] × with Welch observers) a lane whose maxima crossed the limits or whose state is
-//! not finite (NaN and ∞ persist through the equations) makes the block run the chunk again from
-//! a snapshot with the exact per-step check, so the step reported is the reference's.
+//! after each chunk of [`CHECK_SUBS_LONG`] × [`ANCHOR_STEPS`] steps ([`CHECK_SUBS`] × with
+//! Welch observers) a lane whose maxima crossed the limits or whose state is not finite (NaN
+//! and ∞ persist through the equations) makes the block run the chunk again from a snapshot
+//! with the exact per-step check, so the step reported is the reference's.
 //!
 //! **Layout.** A block's lanes live in memory as structure of arrays (`[E; N]` per quantity);
 //! every step walks them in register-wide chunks of `W` lanes (8 f64 with AVX-512). One chunk's
