@@ -1,6 +1,7 @@
 //! The GPU engine's mechanics: batch splitting and 2-D dispatch, truncated dispatches, divergence,
 //! every model option and excitation against the CPU mirror, unsupported input, engine selection.
 
+mod common;
 mod gpu_support;
 
 use frfsweep::engine::mirror_f32::MirrorF32Engine;
@@ -261,20 +262,13 @@ fn unsupported_input_is_a_clear_error_and_auto_falls_back() {
 }
 
 fn gpu_support_text(segments: &str) -> String {
+    let car = common::car(
+        "kind = \"linear\"\ncoefficient = 1500.0",
+        "stiffness = 200000.0\ndamping = 0.0",
+    );
     format!(
         r#"name = "many-segments"
-[vehicle]
-sprung_mass = 300.0
-unsprung_mass = 40.0
-[spring]
-kind = "linear"
-rate = 25000.0
-[damper]
-kind = "linear"
-coefficient = 1500.0
-[tire]
-stiffness = 200000.0
-damping = 0.0
+{car}
 [excitation]
 kind = "composite-chirp"
 segments = [{segments}]

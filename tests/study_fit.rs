@@ -5,6 +5,8 @@
 //! friction off changes the sprung-mass resonance most, switching hysteresis off the
 //! unsprung-mass resonance (the paper's Fig. 14 finding).
 
+mod common;
+
 use frfsweep::model::Response;
 use frfsweep::study::ablate::{self, AblateOptions};
 use frfsweep::study::fit_bilinear::{self, Bilinear, FitBilinearOptions};
@@ -16,21 +18,14 @@ use frfsweep::sweep::SweepFile;
 /// The paper's chirp at a tenth of its length on the default masses, linear spring, bonded
 /// tire, and the damper given as TOML.
 fn reference(damper: &str) -> SweepFile {
+    let car = common::car(
+        damper,
+        "stiffness = 200000.0\ndamping = 0.0\nlift_off = false",
+    );
     let text = format!(
         r#"
 name = "short-reference"
-[vehicle]
-sprung_mass = 300.0
-unsprung_mass = 40.0
-[spring]
-kind = "linear"
-rate = 25000.0
-[damper]
-{damper}
-[tire]
-stiffness = 200000.0
-damping = 0.0
-lift_off = false
+{car}
 [excitation]
 kind = "paper-chirp"
 amplitude = 0.005
@@ -140,20 +135,14 @@ fn linear_fit_from_measured_histories_of_another_excitation() {
     // "Measurements": the linear car with c = 2130 N s/m on a class C road at 20 m/s, written
     // as CSV; the candidates run under the paper chirp of the model file.
     let dir = tmp();
-    let text = r#"
+    let car = common::car(
+        "kind = \"linear\"\ncoefficient = 2130.0",
+        "stiffness = 200000.0\nlift_off = false",
+    );
+    let text = &format!(
+        r#"
 name = "measured"
-[vehicle]
-sprung_mass = 300.0
-unsprung_mass = 40.0
-[spring]
-kind = "linear"
-rate = 25000.0
-[damper]
-kind = "linear"
-coefficient = 2130.0
-[tire]
-stiffness = 200000.0
-lift_off = false
+{car}
 [excitation]
 kind = "iso8608"
 class = "C"
@@ -167,7 +156,8 @@ output_rate = 250.0
 responses = ["sprung_acceleration", "tire_force", "suspension_deflection"]
 record = [0]
 formats = ["csv"]
-"#;
+"#
+    );
     let m = SweepFile::parse("measured.toml", text).unwrap();
     let run_dir = dir.path().join("measured");
     frfsweep::run::run(

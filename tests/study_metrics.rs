@@ -2,6 +2,8 @@
 //! ISO 2631-1 W_k weighting against the standard's table, the Pareto front on a hand-checked
 //! set, and the optimisation's frequency-domain weighted RMS against the time-domain filter.
 
+mod common;
+
 use frfsweep::analytic::{self, LinearQuarterCar};
 use frfsweep::model::Response;
 use frfsweep::study::eusama::{self, Rating};
@@ -33,22 +35,14 @@ fn eusama_rating_bands() {
 
 fn linear_eusama(c: &[f64]) -> SweepFile {
     let values: Vec<String> = c.iter().map(|v| format!("{v:.1}")).collect();
+    let car = common::car(
+        "kind = \"linear\"\ncoefficient = 1500.0",
+        "stiffness = 200000.0\ndamping = 0.0\nlift_off = true",
+    );
     let text = format!(
         r#"
 name = "linear-eusama"
-[vehicle]
-sprung_mass = 300.0
-unsprung_mass = 40.0
-[spring]
-kind = "linear"
-rate = 25000.0
-[damper]
-kind = "linear"
-coefficient = 1500.0
-[tire]
-stiffness = 200000.0
-damping = 0.0
-lift_off = true
+{car}
 [excitation]
 kind = "eusama"
 amplitude = 0.003
