@@ -660,6 +660,47 @@ mod x86 {
     use super::Simd;
     use std::arch::x86_64::*;
 
+    /// The element-wise operations of an impl: `splat`, `add`, `sub`, `mul`, `div`, `mad`, `max`,
+    /// `min`, each one intrinsic (element type, register type, then the intrinsics in that
+    /// order).
+    macro_rules! arithmetic {
+        ($e:ty, $r:ty, $set1:ident, $add:ident, $sub:ident, $mul:ident, $div:ident, $fma:ident,
+         $max:ident, $min:ident) => {
+            #[inline(always)]
+            fn splat(x: $e) -> $r {
+                unsafe { $set1(x) }
+            }
+            #[inline(always)]
+            fn add(a: $r, b: $r) -> $r {
+                unsafe { $add(a, b) }
+            }
+            #[inline(always)]
+            fn sub(a: $r, b: $r) -> $r {
+                unsafe { $sub(a, b) }
+            }
+            #[inline(always)]
+            fn mul(a: $r, b: $r) -> $r {
+                unsafe { $mul(a, b) }
+            }
+            #[inline(always)]
+            fn div(a: $r, b: $r) -> $r {
+                unsafe { $div(a, b) }
+            }
+            #[inline(always)]
+            fn mad(a: $r, b: $r, c: $r) -> $r {
+                unsafe { $fma(a, b, c) }
+            }
+            #[inline(always)]
+            fn max(a: $r, b: $r) -> $r {
+                unsafe { $max(a, b) }
+            }
+            #[inline(always)]
+            fn min(a: $r, b: $r) -> $r {
+                unsafe { $min(a, b) }
+            }
+        };
+    }
+
     /// AVX-512 (F, DQ), 8 f64 lanes.
     #[derive(Clone, Copy, Debug, Default)]
     pub struct Avx512D;
@@ -692,38 +733,18 @@ mod x86 {
             let v = _mm512_loadu_si512(p as *const _);
             _mm512_test_epi64_mask(v, v)
         }
-        #[inline(always)]
-        fn splat(x: f64) -> __m512d {
-            unsafe { _mm512_set1_pd(x) }
-        }
-        #[inline(always)]
-        fn add(a: __m512d, b: __m512d) -> __m512d {
-            unsafe { _mm512_add_pd(a, b) }
-        }
-        #[inline(always)]
-        fn sub(a: __m512d, b: __m512d) -> __m512d {
-            unsafe { _mm512_sub_pd(a, b) }
-        }
-        #[inline(always)]
-        fn mul(a: __m512d, b: __m512d) -> __m512d {
-            unsafe { _mm512_mul_pd(a, b) }
-        }
-        #[inline(always)]
-        fn div(a: __m512d, b: __m512d) -> __m512d {
-            unsafe { _mm512_div_pd(a, b) }
-        }
-        #[inline(always)]
-        fn mad(a: __m512d, b: __m512d, c: __m512d) -> __m512d {
-            unsafe { _mm512_fmadd_pd(a, b, c) }
-        }
-        #[inline(always)]
-        fn max(a: __m512d, b: __m512d) -> __m512d {
-            unsafe { _mm512_max_pd(a, b) }
-        }
-        #[inline(always)]
-        fn min(a: __m512d, b: __m512d) -> __m512d {
-            unsafe { _mm512_min_pd(a, b) }
-        }
+        arithmetic!(
+            f64,
+            __m512d,
+            _mm512_set1_pd,
+            _mm512_add_pd,
+            _mm512_sub_pd,
+            _mm512_mul_pd,
+            _mm512_div_pd,
+            _mm512_fmadd_pd,
+            _mm512_max_pd,
+            _mm512_min_pd
+        );
         #[inline(always)]
         fn abs(a: __m512d) -> __m512d {
             unsafe { _mm512_abs_pd(a) }
@@ -807,38 +828,18 @@ mod x86 {
             let b = _mm512_loadu_si512(p.add(8) as *const _);
             (_mm512_test_epi64_mask(a, a) as u16) | ((_mm512_test_epi64_mask(b, b) as u16) << 8)
         }
-        #[inline(always)]
-        fn splat(x: f32) -> __m512 {
-            unsafe { _mm512_set1_ps(x) }
-        }
-        #[inline(always)]
-        fn add(a: __m512, b: __m512) -> __m512 {
-            unsafe { _mm512_add_ps(a, b) }
-        }
-        #[inline(always)]
-        fn sub(a: __m512, b: __m512) -> __m512 {
-            unsafe { _mm512_sub_ps(a, b) }
-        }
-        #[inline(always)]
-        fn mul(a: __m512, b: __m512) -> __m512 {
-            unsafe { _mm512_mul_ps(a, b) }
-        }
-        #[inline(always)]
-        fn div(a: __m512, b: __m512) -> __m512 {
-            unsafe { _mm512_div_ps(a, b) }
-        }
-        #[inline(always)]
-        fn mad(a: __m512, b: __m512, c: __m512) -> __m512 {
-            unsafe { _mm512_fmadd_ps(a, b, c) }
-        }
-        #[inline(always)]
-        fn max(a: __m512, b: __m512) -> __m512 {
-            unsafe { _mm512_max_ps(a, b) }
-        }
-        #[inline(always)]
-        fn min(a: __m512, b: __m512) -> __m512 {
-            unsafe { _mm512_min_ps(a, b) }
-        }
+        arithmetic!(
+            f32,
+            __m512,
+            _mm512_set1_ps,
+            _mm512_add_ps,
+            _mm512_sub_ps,
+            _mm512_mul_ps,
+            _mm512_div_ps,
+            _mm512_fmadd_ps,
+            _mm512_max_ps,
+            _mm512_min_ps
+        );
         #[inline(always)]
         fn abs(a: __m512) -> __m512 {
             unsafe { _mm512_abs_ps(a) }
@@ -912,38 +913,18 @@ mod x86 {
             let z = _mm256_cmpeq_epi64(v, _mm256_setzero_si256());
             _mm256_castsi256_pd(_mm256_xor_si256(z, _mm256_set1_epi64x(-1)))
         }
-        #[inline(always)]
-        fn splat(x: f64) -> __m256d {
-            unsafe { _mm256_set1_pd(x) }
-        }
-        #[inline(always)]
-        fn add(a: __m256d, b: __m256d) -> __m256d {
-            unsafe { _mm256_add_pd(a, b) }
-        }
-        #[inline(always)]
-        fn sub(a: __m256d, b: __m256d) -> __m256d {
-            unsafe { _mm256_sub_pd(a, b) }
-        }
-        #[inline(always)]
-        fn mul(a: __m256d, b: __m256d) -> __m256d {
-            unsafe { _mm256_mul_pd(a, b) }
-        }
-        #[inline(always)]
-        fn div(a: __m256d, b: __m256d) -> __m256d {
-            unsafe { _mm256_div_pd(a, b) }
-        }
-        #[inline(always)]
-        fn mad(a: __m256d, b: __m256d, c: __m256d) -> __m256d {
-            unsafe { _mm256_fmadd_pd(a, b, c) }
-        }
-        #[inline(always)]
-        fn max(a: __m256d, b: __m256d) -> __m256d {
-            unsafe { _mm256_max_pd(a, b) }
-        }
-        #[inline(always)]
-        fn min(a: __m256d, b: __m256d) -> __m256d {
-            unsafe { _mm256_min_pd(a, b) }
-        }
+        arithmetic!(
+            f64,
+            __m256d,
+            _mm256_set1_pd,
+            _mm256_add_pd,
+            _mm256_sub_pd,
+            _mm256_mul_pd,
+            _mm256_div_pd,
+            _mm256_fmadd_pd,
+            _mm256_max_pd,
+            _mm256_min_pd
+        );
         #[inline(always)]
         fn abs(a: __m256d) -> __m256d {
             unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), a) }
@@ -1028,38 +1009,18 @@ mod x86 {
             }
             _mm256_castsi256_ps(_mm256_loadu_si256(m.as_ptr() as *const _))
         }
-        #[inline(always)]
-        fn splat(x: f32) -> __m256 {
-            unsafe { _mm256_set1_ps(x) }
-        }
-        #[inline(always)]
-        fn add(a: __m256, b: __m256) -> __m256 {
-            unsafe { _mm256_add_ps(a, b) }
-        }
-        #[inline(always)]
-        fn sub(a: __m256, b: __m256) -> __m256 {
-            unsafe { _mm256_sub_ps(a, b) }
-        }
-        #[inline(always)]
-        fn mul(a: __m256, b: __m256) -> __m256 {
-            unsafe { _mm256_mul_ps(a, b) }
-        }
-        #[inline(always)]
-        fn div(a: __m256, b: __m256) -> __m256 {
-            unsafe { _mm256_div_ps(a, b) }
-        }
-        #[inline(always)]
-        fn mad(a: __m256, b: __m256, c: __m256) -> __m256 {
-            unsafe { _mm256_fmadd_ps(a, b, c) }
-        }
-        #[inline(always)]
-        fn max(a: __m256, b: __m256) -> __m256 {
-            unsafe { _mm256_max_ps(a, b) }
-        }
-        #[inline(always)]
-        fn min(a: __m256, b: __m256) -> __m256 {
-            unsafe { _mm256_min_ps(a, b) }
-        }
+        arithmetic!(
+            f32,
+            __m256,
+            _mm256_set1_ps,
+            _mm256_add_ps,
+            _mm256_sub_ps,
+            _mm256_mul_ps,
+            _mm256_div_ps,
+            _mm256_fmadd_ps,
+            _mm256_max_ps,
+            _mm256_min_ps
+        );
         #[inline(always)]
         fn abs(a: __m256) -> __m256 {
             unsafe { _mm256_andnot_ps(_mm256_set1_ps(-0.0), a) }
