@@ -292,7 +292,7 @@ fn select_names_the_engine_and_why() {
         Ok(EngineChoice::CpuReference)
     );
     let (e, _) = select(EngineChoice::Cpu, Precision::F32).unwrap();
-    assert_eq!(e.name(), "cpu-f32-mirror");
+    assert!(e.name().starts_with("block-f32-"), "{}", e.name());
     assert_eq!("gpu".parse::<EngineChoice>(), Ok(EngineChoice::Gpu));
     assert!("fast".parse::<EngineChoice>().is_err());
     let Some(gpu) = gpu_support::engine() else {

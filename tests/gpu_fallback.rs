@@ -41,6 +41,6 @@ fn without_an_adapter_auto_runs_on_the_cpu_and_gpu_is_an_error() {
     );
     assert!(!notice.contains('\n'));
     let (e, _) = select(EngineChoice::Auto, Precision::F32).unwrap();
-    assert_eq!(e.name(), "cpu-f32-mirror");
+    assert!(e.name().starts_with("block-f32-"), "{}", e.name());
     assert!(frfsweep::gpu::list_adapters().is_empty());
 }

@@ -1,13 +1,14 @@
 //! Choosing the engine: `--engine auto|cpu|cpu-reference|gpu`.
 //!
-//! - `cpu`: the CPU engine in the sweep's precision: f64 on the block engine (variants in SIMD
-//!   lanes, [`super::block`]); f32 on the shader's mirror ([`MirrorF32Engine`]).
+//! - `cpu`: the block engine (variants in SIMD lanes, [`super::block`]) in the sweep's
+//!   precision.
 //! - `cpu-reference`: the scalar reference engine ([`CpuEngine`]), one variant at a time: the
 //!   definition the others are tested against, 30-70x slower.
 //! - `gpu`: the GPU engine; no usable adapter is an error.
 //! - `auto`: the GPU engine when a usable adapter exists, else the CPU engine; and if the GPU
 //!   fails on a batch (unsupported input, lost device, failed map), that batch and the rest run
-//!   on the CPU. Every choice comes with a one-line notice saying which engine and why.
+//!   on the CPU: in f32 on the shader's op-for-op mirror ([`MirrorF32Engine`]), so that the
+//!   batches moved off the GPU give the GPU's numbers. Every choice comes with a one-line notice saying which engine and why.
 
 use super::block::BlockEngine;
 use super::cpu::CpuEngine;
@@ -24,7 +25,7 @@ pub enum EngineChoice {
     /// GPU when available, else CPU.
     #[default]
     Auto,
-    /// The CPU engine (block engine in f64).
+    /// The CPU engine (the block engine in the sweep's precision).
     Cpu,
     /// The scalar reference CPU engine.
     CpuReference,
@@ -47,9 +48,14 @@ impl std::str::FromStr for EngineChoice {
     }
 }
 
-/// The CPU engine of `precision` that `--engine cpu` runs: the block engine in f64, the
-/// shader's mirror in f32.
+/// The CPU engine of `precision` that `--engine cpu` runs: the block engine.
 pub fn cpu(precision: Precision) -> Box<dyn Engine> {
+    Box::new(BlockEngine::new(precision))
+}
+
+/// The CPU engine behind a GPU (`auto`): the block engine in f64 (the sweep's precision
+/// applies on the CPU); in f32 the shader's mirror, whose numbers are the GPU's op for op.
+fn behind_gpu(precision: Precision) -> Box<dyn Engine> {
     match precision {
         Precision::F64 => Box::new(BlockEngine::new(Precision::F64)),
         Precision::F32 => Box::new(MirrorF32Engine::new()),
@@ -109,7 +115,7 @@ pub fn select(choice: EngineChoice, precision: Precision) -> Result<(Box<dyn Eng
                     g.name(),
                     precision_note(precision)
                 );
-                Ok((Box::new(FallbackEngine::new(g, cpu(precision))), n))
+                Ok((Box::new(FallbackEngine::new(g, behind_gpu(precision))), n))
             }
             Err(e) => {
                 let c = cpu(precision);
