@@ -82,27 +82,12 @@ pub fn write(
                 );
             }
             let first = res.variants[pick[0]].spectra.as_ref().expect("picked");
-            if let (Some(lin), Some(a)) = (
-                LinearQuarterCar::from_car(&res.plans[pick[0]].car),
-                analytic::Response::from_model(*r),
-            ) {
-                let f: Vec<f64> = first.freqs.iter().copied().filter(|&f| f > 0.0).collect();
-                let h: Vec<_> = f.iter().map(|&f| analytic::frf(&lin, a, f)).collect();
-                series.push(
-                    Series::new("analytic", f, h.iter().map(|h| h.norm()).collect())
-                        .phase(h.iter().map(|h| h.arg()).collect())
-                        .style(LineStyle::Dashed),
-                );
-            }
+            let f: Vec<f64> = first.freqs.iter().copied().filter(|&f| f > 0.0).collect();
+            series.extend(analytic_series(&res.plans[pick[0]].car, *r, f));
+            let title = format!("{name}: {} / road displacement", r.name());
             record(plot::bode(
                 out(&format!("bode_{}", r.name())),
-                &BodePlot {
-                    title: format!("{name}: {} / road displacement", r.name()),
-                    x_label: "Frequency [Hz]".into(),
-                    gain_label: format!("Gain [{}]", r.frf_unit()),
-                    series,
-                    log_gain: true,
-                },
+                &gain_bode(title, *r, series),
             )?);
         }
         let s = first_spectra(res, &with_spectra);
@@ -208,15 +193,10 @@ pub fn write(
                 })
                 .collect();
             if xa.parameter == "excitation.frequency" {
+                let title = format!("{name}: {} at selected {}", r.name(), ya.parameter);
                 record(plot::bode(
                     out(&format!("bode_{}", r.name())),
-                    &BodePlot {
-                        title: format!("{name}: {} at selected {}", r.name(), ya.parameter),
-                        x_label: "Frequency [Hz]".into(),
-                        gain_label: format!("Gain [{}]", r.frf_unit()),
-                        series,
-                        log_gain: true,
-                    },
+                    &gain_bode(title, *r, series),
                 )?);
             }
         }
@@ -230,26 +210,11 @@ pub fn write(
             )
             .phase(res.variants.iter().map(|v| v.frf[k].arg()).collect())
             .style(LineStyle::Markers)];
-            if let (Some(lin), Some(a)) = (
-                LinearQuarterCar::from_car(&res.plans[0].car),
-                analytic::Response::from_model(*r),
-            ) {
-                let h: Vec<_> = f.iter().map(|&f| analytic::frf(&lin, a, f)).collect();
-                series.push(
-                    Series::new("analytic", f.clone(), h.iter().map(|h| h.norm()).collect())
-                        .phase(h.iter().map(|h| h.arg()).collect())
-                        .style(LineStyle::Dashed),
-                );
-            }
+            series.extend(analytic_series(&res.plans[0].car, *r, f.clone()));
+            let title = format!("{name}: {} / road displacement", r.name());
             record(plot::bode(
                 out(&format!("bode_{}", r.name())),
-                &BodePlot {
-                    title: format!("{name}: {} / road displacement", r.name()),
-                    x_label: "Frequency [Hz]".into(),
-                    gain_label: format!("Gain [{}]", r.frf_unit()),
-                    series,
-                    log_gain: true,
-                },
+                &gain_bode(title, *r, series),
             )?);
         }
     }
@@ -296,6 +261,34 @@ pub fn write(
     }
     let _ = validation;
     Ok(written)
+}
+
+/// The analytic FRF of `car`'s linear model for `r` at `f` (Hz), dashed; none when the car or
+/// the response has no linear model.
+fn analytic_series(
+    car: &crate::model::QuarterCar,
+    r: crate::model::Response,
+    f: Vec<f64>,
+) -> Option<Series> {
+    let lin = LinearQuarterCar::from_car(car)?;
+    let a = analytic::Response::from_model(r)?;
+    let h: Vec<_> = f.iter().map(|&f| analytic::frf(&lin, a, f)).collect();
+    Some(
+        Series::new("analytic", f, h.iter().map(|h| h.norm()).collect())
+            .phase(h.iter().map(|h| h.arg()).collect())
+            .style(LineStyle::Dashed),
+    )
+}
+
+/// A Bode plot of gains of response `r` (in its FRF unit) over frequency.
+fn gain_bode(title: String, r: crate::model::Response, series: Vec<Series>) -> BodePlot {
+    BodePlot {
+        title,
+        x_label: "Frequency [Hz]".into(),
+        gain_label: format!("Gain [{}]", r.frf_unit()),
+        series,
+        log_gain: true,
+    }
 }
 
 fn first_spectra<'a>(res: &'a SweepResults, with: &[usize]) -> &'a super::results::SpectralFrf {
