@@ -57,7 +57,7 @@ pub fn cpu(precision: Precision) -> Box<dyn Engine> {
 /// applies on the CPU); in f32 the shader's mirror, whose numbers are the GPU's op for op.
 fn behind_gpu(precision: Precision) -> Box<dyn Engine> {
     match precision {
-        Precision::F64 => Box::new(BlockEngine::new(Precision::F64)),
+        Precision::F64 => cpu(precision),
         Precision::F32 => Box::new(MirrorF32Engine::new()),
     }
 }

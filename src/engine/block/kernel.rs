@@ -730,6 +730,9 @@ fn take_sample<
     } else {
         (&ln.step.z_end, &ln.step.v_end)
     };
+    // only the values some sum reads (the damper only for the accelerations and its force)
+    let need = ln.obs.need;
+    let damper = need[3] || need[4] || need[7];
     for u in 0..N / S::W {
         let s = ln.st.load::<S>(u);
         let zr = lanes!(*z, u);
@@ -738,9 +741,7 @@ fn take_sample<
         } else {
             Vx::splat(S::E::ZERO)
         };
-        // only the values some sum reads (the damper only for the accelerations and its force)
-        let need = ln.obs.need;
-        let v = if need[3] || need[4] || need[7] {
+        let v = if damper {
             let f = forces::<S, N, GEN, HY, FR, TC>(&fx.p, u, &s, zr, vr);
             [zr, s.zs, s.zu, f.acc_s, f.acc_u, f.defl, f.ft, f.fd]
         } else {
