@@ -84,6 +84,20 @@ impl Default for BodePlot {
     }
 }
 
+impl BodePlot {
+    /// A frequency response over frequency in Hz with a logarithmic gain axis: `title`, the
+    /// gain axis label with units, the curves.
+    pub fn frf(title: String, gain_label: String, series: Vec<Series>) -> Self {
+        BodePlot {
+            title,
+            gain_label,
+            series,
+            log_gain: true,
+            ..Default::default()
+        }
+    }
+}
+
 /// Writes `plot` as `<stem>.png` and `<stem>.svg` (or as `out` says) and
 /// returns the files written.
 pub fn bode(out: impl Into<Output>, plot: &BodePlot) -> Result<Vec<std::path::PathBuf>, PlotError> {

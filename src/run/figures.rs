@@ -87,7 +87,7 @@ pub fn write(
             let title = format!("{name}: {} / road displacement", r.name());
             record(plot::bode(
                 out(&format!("bode_{}", r.name())),
-                &gain_bode(title, *r, series),
+                &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
             )?);
         }
         let s = first_spectra(res, &with_spectra);
@@ -196,7 +196,7 @@ pub fn write(
                 let title = format!("{name}: {} at selected {}", r.name(), ya.parameter);
                 record(plot::bode(
                     out(&format!("bode_{}", r.name())),
-                    &gain_bode(title, *r, series),
+                    &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
                 )?);
             }
         }
@@ -214,7 +214,7 @@ pub fn write(
             let title = format!("{name}: {} / road displacement", r.name());
             record(plot::bode(
                 out(&format!("bode_{}", r.name())),
-                &gain_bode(title, *r, series),
+                &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
             )?);
         }
     }
@@ -278,17 +278,6 @@ fn analytic_series(
             .phase(h.iter().map(|h| h.arg()).collect())
             .style(LineStyle::Dashed),
     )
-}
-
-/// A Bode plot of gains of response `r` (in its FRF unit) over frequency.
-fn gain_bode(title: String, r: crate::model::Response, series: Vec<Series>) -> BodePlot {
-    BodePlot {
-        title,
-        x_label: "Frequency [Hz]".into(),
-        gain_label: format!("Gain [{}]", r.frf_unit()),
-        series,
-        log_gain: true,
-    }
 }
 
 fn first_spectra<'a>(res: &'a SweepResults, with: &[usize]) -> &'a super::results::SpectralFrf {

@@ -320,13 +320,11 @@ fn write(o: &AblateOptions, sets: &[FrfSet], r: &AblateReport) -> Result<()> {
         d.plot(&format!("fig14_{}", resp.name()), |out| {
             plot::bode(
                 out,
-                &BodePlot {
-                    title: format!("Damper nonlinearities switched off: {}", resp.name()),
-                    x_label: "Frequency [Hz]".into(),
-                    gain_label: format!("|H| [{}]", resp.frf_unit()),
+                &BodePlot::frf(
+                    format!("Damper nonlinearities switched off: {}", resp.name()),
+                    format!("|H| [{}]", resp.frf_unit()),
                     series,
-                    log_gain: true,
-                },
+                ),
             )
         })?;
     }

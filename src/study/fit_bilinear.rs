@@ -603,13 +603,11 @@ fn write(o: &FitBilinearOptions, s: &BilinearSearch) -> Result<()> {
         d.plot(&format!("fig13_{}", resp.name()), |out| {
             plot::bode(
                 out,
-                &BodePlot {
-                    title: format!("Nonlinear vs bilinear damper: {}", resp.name()),
-                    x_label: "Frequency [Hz]".into(),
-                    gain_label: format!("|H| [{}]", resp.frf_unit()),
+                &BodePlot::frf(
+                    format!("Nonlinear vs bilinear damper: {}", resp.name()),
+                    format!("|H| [{}]", resp.frf_unit()),
                     series,
-                    log_gain: true,
-                },
+                ),
             )
         })?;
     }

@@ -625,13 +625,11 @@ fn write(
         d.plot(&format!("fig11_{}", resp.name()), |out| {
             plot::bode(
                 out,
-                &BodePlot {
-                    title: format!("Nonlinear vs best linear dampers: {}", resp.name()),
-                    x_label: "Frequency [Hz]".into(),
-                    gain_label: format!("|H| [{}]", resp.frf_unit()),
+                &BodePlot::frf(
+                    format!("Nonlinear vs best linear dampers: {}", resp.name()),
+                    format!("|H| [{}]", resp.frf_unit()),
                     series,
-                    log_gain: true,
-                },
+                ),
             )
         })?;
     }
