@@ -8,7 +8,7 @@ mod gpu_support;
 use frfsweep::engine::mirror_f32::MirrorF32Engine;
 use frfsweep::engine::CpuEngine;
 use frfsweep::model::Response;
-use frfsweep::run::{self, RunOptions, SweepResults};
+use frfsweep::run::{self, SweepResults};
 use frfsweep::sweep::SweepFile;
 use gpu_support::{median, rel};
 
@@ -49,13 +49,6 @@ responses = ["sprung_displacement", "unsprung_displacement", "sprung_acceleratio
     )
 }
 
-fn quiet() -> RunOptions {
-    RunOptions {
-        quiet: true,
-        ..Default::default()
-    }
-}
-
 /// Per reported response: relative differences of the first-harmonic gain.
 fn gain_diffs(a: &SweepResults, b: &SweepResults, cells: &[usize], r: usize) -> Vec<f64> {
     cells
@@ -77,9 +70,9 @@ fn bilinear_map_agrees_with_the_mirror_and_the_f64_reference() {
         return;
     };
     let file = SweepFile::parse("bilinear-map-small", &bilinear_map(8, 24)).unwrap();
-    let g = run::simulate_on(gpu, &file, &quiet()).unwrap();
-    let m = run::simulate_on(&MirrorF32Engine, &file, &quiet()).unwrap();
-    let c = run::simulate_on(&CpuEngine::default(), &file, &quiet()).unwrap();
+    let g = run::simulate_on(gpu, &file, &common::quiet()).unwrap();
+    let m = run::simulate_on(&MirrorF32Engine, &file, &common::quiet()).unwrap();
+    let c = run::simulate_on(&CpuEngine::default(), &file, &common::quiet()).unwrap();
     let n = g.variants.len();
     assert_eq!(n, 8 * 24);
     assert!(g
@@ -238,9 +231,9 @@ fn chirp_parity(model: &str, hist_tol: f64, stat_tol: f64) {
         return;
     };
     let file = SweepFile::parse("chirp", &chirp_file(model)).unwrap();
-    let g = run::simulate_on(gpu, &file, &quiet()).unwrap();
-    let m = run::simulate_on(&MirrorF32Engine, &file, &quiet()).unwrap();
-    let c = run::simulate_on(&CpuEngine::default(), &file, &quiet()).unwrap();
+    let g = run::simulate_on(gpu, &file, &common::quiet()).unwrap();
+    let m = run::simulate_on(&MirrorF32Engine, &file, &common::quiet()).unwrap();
+    let c = run::simulate_on(&CpuEngine::default(), &file, &common::quiet()).unwrap();
     for v in 0..3 {
         let h = g.variants[v].history.as_ref().unwrap();
         assert_eq!(h.len(), 30_001);

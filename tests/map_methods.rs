@@ -5,16 +5,11 @@
 //! Above 3 Hz the paper's chirp runs two parts at once (input up to 2A), so a nonlinear model
 //! answers differently there (2-40 %): not compared.
 
-use frfsweep::model::Response;
-use frfsweep::run::{self, RunOptions};
-use frfsweep::sweep::SweepFile;
+mod common;
 
-fn quiet() -> RunOptions {
-    RunOptions {
-        quiet: true,
-        ..Default::default()
-    }
-}
+use frfsweep::model::Response;
+use frfsweep::run;
+use frfsweep::sweep::SweepFile;
 
 #[test]
 fn stepped_sine_and_chirp_h1_agree_on_the_nonlinear_model_where_coherence_is_high() {
@@ -33,8 +28,8 @@ fn stepped_sine_and_chirp_h1_agree_on_the_nonlinear_model_where_coherence_is_hig
         SweepFile::parse("chirp", &chirp).unwrap(),
     );
     let (s, c) = (
-        run::simulate(&sf, &quiet()).unwrap(),
-        run::simulate(&cf, &quiet()).unwrap(),
+        run::simulate(&sf, &common::quiet()).unwrap(),
+        run::simulate(&cf, &common::quiet()).unwrap(),
     );
     let mut compared = 0;
     for (k, r) in s.responses.iter().enumerate() {

@@ -8,7 +8,7 @@ use frfsweep::analytic::{closed_form, frf, LinearQuarterCar, Response as ARespon
 use frfsweep::engine::rk4::{step, StepRoad};
 use frfsweep::engine::{CpuEngine, Precision};
 use frfsweep::model::{defaults, idx, Response, Road, STATE_LEN};
-use frfsweep::run::{self, RunOptions};
+use frfsweep::run;
 use frfsweep::sweep::SweepFile;
 
 #[test]
@@ -179,14 +179,7 @@ fn linear_sine_gain_equals_the_papers_eq_6_within_1e_4_at_10_frequencies() {
     let exc = "kind = \"stepped-sine\"\namplitude = 0.01\nfrequency = 1.0\nsettle_cycles = 20\nsettle_time = 12.0\nmeasure_cycles = 10";
     let axes = "[[axis]]\nparameter = \"excitation.frequency\"\nvalues = [0.5, 0.9, 1.3, 2.0, 3.5, 6.0, 9.0, 11.9, 16.0, 25.0]\n";
     let file = SweepFile::parse("eq6", &linear_sweep(exc, axes)).unwrap();
-    let res = run::simulate(
-        &file,
-        &RunOptions {
-            quiet: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let res = run::simulate(&file, &common::quiet()).unwrap();
     let lin = LinearQuarterCar {
         sprung_mass: 300.0,
         unsprung_mass: 40.0,

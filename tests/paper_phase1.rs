@@ -2,23 +2,18 @@
 //! by Welch H1 against the analytic FRF. The paper reports 99 % agreement and 5 % low at the
 //! first resonance; we hold every response within 1 % over 0.5-25 Hz with coherence > 0.99.
 
+mod common;
+
 use frfsweep::model::Response;
-use frfsweep::run::{self, validation, RunOptions};
+use frfsweep::run::{self, validation};
 use frfsweep::spectral::cross_spectra;
 use frfsweep::sweep::SweepFile;
 use std::path::Path;
 
-fn quiet() -> RunOptions {
-    RunOptions {
-        quiet: true,
-        ..Default::default()
-    }
-}
-
 #[test]
 fn paper_chirp_h1_matches_the_analytic_frf_within_1_percent_over_0_5_to_25_hz() {
     let file = SweepFile::load(Path::new("sweeps/paper-linear-validation.toml")).unwrap();
-    let res = run::simulate(&file, &quiet()).unwrap();
+    let res = run::simulate(&file, &common::quiet()).unwrap();
     let v = validation::against_analytic(&res.plans, &res, Some([0.5, 25.0])).unwrap();
     assert_eq!(v.method, "Welch H1");
     assert_eq!(v.agreement.len(), 5);
@@ -58,7 +53,7 @@ fn streaming_welch_in_the_engine_equals_batch_welch_of_the_recorded_history() {
             "compare_band = [0.5, 25.0]\nrecord = [0]",
         );
     let file = SweepFile::parse("short.toml", &text).unwrap();
-    let res = run::simulate(&file, &quiet()).unwrap();
+    let res = run::simulate(&file, &common::quiet()).unwrap();
     let v = &res.variants[0];
     let hist = v.history.as_ref().unwrap();
     let spectra = v.spectra.as_ref().unwrap();

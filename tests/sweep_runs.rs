@@ -1,9 +1,11 @@
 //! Overnight runs that lose nothing: resume after SIGKILL, shards, merge, compare; and the two
 //! map methods on the linear model against the analytic FRF.
 
+mod common;
+
 use frfsweep::analytic::{self, LinearQuarterCar};
 use frfsweep::model::Response;
-use frfsweep::run::{self, RunOptions};
+use frfsweep::run;
 use frfsweep::sweep::SweepFile;
 use std::path::Path;
 use std::process::Command;
@@ -246,14 +248,7 @@ fn linear_map_by_stepped_sine_equals_the_analytic_frf() {
     );
     let file = SweepFile::parse("linear-map", &text).unwrap();
     assert_eq!(file.shape(), vec![3, 12]);
-    let res = run::simulate(
-        &file,
-        &RunOptions {
-            quiet: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let res = run::simulate(&file, &common::quiet()).unwrap();
     let lin = linear();
     for (i, v) in res.variants.iter().enumerate() {
         let f = file.parameters(i)[1];
@@ -278,14 +273,7 @@ fn linear_map_by_chirp_per_amplitude_equals_the_analytic_frf() {
             "[[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [0.002, 0.02]\n\n[outputs]",
         );
     let file = SweepFile::parse("chirp-map", &text).unwrap();
-    let res = run::simulate(
-        &file,
-        &RunOptions {
-            quiet: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let res = run::simulate(&file, &common::quiet()).unwrap();
     let lin = linear();
     let k = res
         .responses

@@ -60,6 +60,14 @@ pub fn bilinear_car(tire: &str) -> String {
 pub const BILINEAR_DAMPER: &str =
     "kind = \"bilinear\"\nc_low = 2800.0\nc_high = 1440.0\nknee_velocity = 0.2";
 
+/// Run options without progress output.
+pub fn quiet() -> frfsweep::run::RunOptions {
+    frfsweep::run::RunOptions {
+        quiet: true,
+        ..Default::default()
+    }
+}
+
 /// Relative difference `|a - b| / |b|`.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
