@@ -143,6 +143,15 @@ pub fn spring_raw<S: Simd, const N: usize>(p: &Params<S::E, N>, u: usize, x: Vx<
     lanes!(p.rebound_stiffness_neg, u).mad((lanes!(p.rebound_compression, u) - x).max(zero), t)
 }
 
+/// The friction's `tanh(v / v_ε)` of chunk `u` at relative velocity `v` (m/s).
+#[inline(always)]
+pub fn friction_tanh<S: Simd, const N: usize>(p: &Params<S::E, N>, u: usize, v: Vx<S>) -> Vx<S> {
+    v.tanh_scaled(
+        lanes!(p.inv_smoothing_velocity, u),
+        lanes!(p.friction_saturation, u),
+    )
+}
+
 /// Forces of chunk `u` at state `s` and road `(z_r, ż_r)`, in the reference's form: the output
 /// samples.
 #[inline(always)]
@@ -177,7 +186,7 @@ pub fn forces<
             hinge_sum::<S, N>(&p.damper, u, vc)
         };
         let fd = if FR {
-            lanes!(p.friction_force, u).mad((vc * lanes!(p.inv_smoothing_velocity, u)).tanh(), fv)
+            lanes!(p.friction_force, u).mad(friction_tanh::<S, N>(p, u, vc), fv)
         } else {
             fv
         };
@@ -338,8 +347,41 @@ fn step_simple<S: Simd, const N: usize, const TC: bool>(
     (out, r_end)
 }
 
-/// `(z̈_M, z̈_m, Ḟ_h)` of the general profile at deflection `x`, its rate `w`, unsprung `z_m`,
-/// `ż_m`, lag state `f_h` and road term `rr` (N): the forces of [`forces`].
+/// What a stage of the general profile gives: `z̈_M`, `z̈_m` (m/s²), `Ḟ_h` (N/s), and the
+/// suspension force `F_s + F_d` and dynamic tire force `ΔF_t` (N) they came from.
+#[derive(Clone, Copy)]
+struct Stage<S: Simd> {
+    acc_s: Vx<S>,
+    acc_u: Vx<S>,
+    dfh: Vx<S>,
+    fsd: Vx<S>,
+    ft: Vx<S>,
+}
+
+impl<S: Simd> Stage<S> {
+    /// The next stage's relative velocity `w + c (z̈_m - z̈_M)`, written as
+    /// `w + (c/m) ΔF_t - c (1/m + 1/M)(F_s + F_d)` so that the suspension force reaches it in
+    /// one multiply-add (`c = h/2`: the `half` coefficients, `c = h`: `full`).
+    #[inline(always)]
+    fn w_next<const N: usize>(
+        &self,
+        p: &Params<S::E, N>,
+        u: usize,
+        full: bool,
+        w0: Vx<S>,
+    ) -> Vx<S> {
+        let (kt, ks) = if full {
+            (lanes!(p.w_tire_full, u), lanes!(p.w_susp_full, u))
+        } else {
+            (lanes!(p.w_tire_half, u), lanes!(p.w_susp_half, u))
+        };
+        ks.mad(self.fsd, kt.mad(self.ft, w0))
+    }
+}
+
+/// The general profile at deflection `x`, its rate `w`, unsprung `z_m`, `ż_m`, lag state
+/// `f_h` and road term `rr` (N): the forces of [`forces`], with the friction force added last
+/// (`F_s + F_d = F_c tanh(w / v_ε) + (F_s + F_v)`), where the longest chain ends.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn acc_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
@@ -351,34 +393,36 @@ fn acc_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
     vu: Vx<S>,
     fh: Vx<S>,
     rr: Vx<S>,
-) -> (Vx<S>, Vx<S>, Vx<S>) {
+) -> Stage<S> {
     let fs = spring_raw::<S, N>(p, u, x) - lanes!(p.spring_offset, u);
     let fstatic = hinge_sum::<S, N>(&p.damper, u, w);
     let fv = if HY { fh } else { fstatic };
-    let fd = if FR {
-        lanes!(p.friction_force, u).mad((w * lanes!(p.inv_smoothing_velocity, u)).tanh(), fv)
+    let fsd = if FR {
+        lanes!(p.friction_force, u).mad(friction_tanh::<S, N>(p, u, w), fs + fv)
     } else {
-        fv
+        fs + fv
     };
     let ft = lanes!(p.tire_damping_neg, u)
         .mad(vu, lanes!(p.tire_stiffness_neg, u).mad(zu, rr))
         .max(lanes!(p.tire_floor, u));
-    let fsd = fs + fd;
     let dfh = if HY {
         (fstatic - fh) * lanes!(p.inv_time_constant, u)
     } else {
         Vx::splat(S::E::ZERO)
     };
-    (
-        fsd * lanes!(p.inv_sprung_mass, u),
-        (ft - fsd) * lanes!(p.inv_unsprung_mass, u),
+    Stage {
+        acc_s: fsd * lanes!(p.inv_sprung_mass, u),
+        acc_u: (ft - fsd) * lanes!(p.inv_unsprung_mass, u),
         dfh,
-    )
+        fsd,
+        ft,
+    }
 }
 
 /// One RK4 step of a chunk, general profile, from road term `r0 = k_t z_r + c_t ż_r` (N) at
 /// its start; returns the new state and the road term at its end. The stage inputs follow by
-/// the same increments as in [`step_simple`]; the forces are those of [`forces`].
+/// the same increments as in [`step_simple`] (the relative velocity by [`Stage::w_next`]); the
+/// forces are those of [`forces`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
@@ -393,12 +437,12 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
     let zero = Vx::splat(S::E::ZERO);
     let x0 = s.zu - s.zs;
     let w0 = s.vu - s.vs;
-    let (as1, au1, d1) = acc_general::<S, N, HY, FR>(p, pu, x0, w0, s.zu, s.vu, s.fh, r0);
+    let k1 = acc_general::<S, N, HY, FR>(p, pu, x0, w0, s.zu, s.vu, s.fh, r0);
     let r_mid = road_term::<S, N, true, true>(p, pu, u, &r.z_mid, &r.v_mid);
-    let vu2 = c.hh.mad(au1, s.vu);
-    let w2 = c.hh.mad(au1 - as1, w0);
-    let fh2 = if HY { c.hh.mad(d1, s.fh) } else { zero };
-    let (as2, au2, d2) = acc_general::<S, N, HY, FR>(
+    let vu2 = c.hh.mad(k1.acc_u, s.vu);
+    let w2 = k1.w_next(p, pu, false, w0);
+    let fh2 = if HY { c.hh.mad(k1.dfh, s.fh) } else { zero };
+    let k2 = acc_general::<S, N, HY, FR>(
         p,
         pu,
         c.hh.mad(w0, x0),
@@ -408,10 +452,10 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
         fh2,
         r_mid,
     );
-    let vu3 = c.hh.mad(au2, s.vu);
-    let w3 = c.hh.mad(au2 - as2, w0);
-    let fh3 = if HY { c.hh.mad(d2, s.fh) } else { zero };
-    let (as3, au3, d3) = acc_general::<S, N, HY, FR>(
+    let vu3 = c.hh.mad(k2.acc_u, s.vu);
+    let w3 = k2.w_next(p, pu, false, w0);
+    let fh3 = if HY { c.hh.mad(k2.dfh, s.fh) } else { zero };
+    let k3 = acc_general::<S, N, HY, FR>(
         p,
         pu,
         c.hh.mad(w2, x0),
@@ -422,26 +466,26 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
         r_mid,
     );
     let r_end = road_term::<S, N, true, true>(p, pu, u, &r.z_end, &r.v_end);
-    let fh4 = if HY { c.h.mad(d3, s.fh) } else { zero };
-    let (as4, au4, d4) = acc_general::<S, N, HY, FR>(
+    let fh4 = if HY { c.h.mad(k3.dfh, s.fh) } else { zero };
+    let k4 = acc_general::<S, N, HY, FR>(
         p,
         pu,
         c.h.mad(w3, x0),
-        c.h.mad(au3 - as3, w0),
+        k3.w_next(p, pu, true, w0),
         c.h.mad(vu3, s.zu),
-        c.h.mad(au3, s.vu),
+        c.h.mad(k3.acc_u, s.vu),
         fh4,
         r_end,
     );
-    let sa23 = as2 + as3;
-    let ua23 = au2 + au3;
+    let sa23 = k2.acc_s + k3.acc_s;
+    let ua23 = k2.acc_u + k3.acc_u;
     let out = St {
-        zs: c.h26.mad(as1 + sa23, c.h.mad(s.vs, s.zs)),
-        vs: rk4_sum(c, as1, sa23, as4, s.vs),
-        zu: c.h26.mad(au1 + ua23, c.h.mad(s.vu, s.zu)),
-        vu: rk4_sum(c, au1, ua23, au4, s.vu),
+        zs: c.h26.mad(k1.acc_s + sa23, c.h.mad(s.vs, s.zs)),
+        vs: rk4_sum(c, k1.acc_s, sa23, k4.acc_s, s.vs),
+        zu: c.h26.mad(k1.acc_u + ua23, c.h.mad(s.vu, s.zu)),
+        vu: rk4_sum(c, k1.acc_u, ua23, k4.acc_u, s.vu),
         fh: if HY {
-            rk4_sum(c, d1, d2 + d3, d4, s.fh)
+            rk4_sum(c, k1.dfh, k2.dfh + k3.dfh, k4.dfh, s.fh)
         } else {
             s.fh
         },

@@ -46,6 +46,9 @@ pub trait Real:
     const LN2_HI: Self;
     /// `ln 2 - LN2_HI`.
     const LN2_LO: Self;
+    /// `1.5 · 2^p` (`p` the mantissa bits): `x + ROUND_MAGIC - ROUND_MAGIC` is `x` rounded to
+    /// the nearest integer (ties to even) for `|x| < 2^(p-1)`.
+    const ROUND_MAGIC: Self;
     /// Taylor coefficients of `exp r` from the highest degree down to `1, 1`.
     const EXP_POLY: &'static [Self];
     /// Rounds an f64 to this type (the `as` conversion: to nearest).
@@ -78,6 +81,7 @@ impl Real for f64 {
     // fdlibm's split of ln 2 (the high part has 32 trailing zero bits)
     const LN2_HI: Self = 6.931_471_803_691_238e-1;
     const LN2_LO: Self = 1.908_214_929_270_587_7e-10;
+    const ROUND_MAGIC: Self = 6_755_399_441_055_744.0;
     // 1/13!, …, 1/2!, 1, 1: truncation below 5e-18 relative on |r| <= ln2/2
     const EXP_POLY: &'static [Self] = &[
         1.0 / 6227020800.0,
@@ -141,6 +145,7 @@ impl Real for f32 {
     const LOG2E: Self = std::f32::consts::LOG2_E;
     const LN2_HI: Self = 0.693_145_75;
     const LN2_LO: Self = 1.428_606_8e-6;
+    const ROUND_MAGIC: Self = 12_582_912.0;
     const EXP_POLY: &'static [Self] = &[
         1.0 / 40320.0,
         1.0 / 5040.0,
@@ -360,20 +365,32 @@ impl<S: Simd> Vx<S> {
     /// with `|x|` clamped where `tanh` is 1 to the lane type's precision; `exp y` is
     /// `2^k exp(r)`, `k = round(y / ln 2)`, `r = y - k ln 2` (Cody-Waite, two-part `ln 2`),
     /// `exp r` by its Taylor polynomial (f64: degree 13, truncation below 5e-18), `2^k` by
-    /// exponent scaling. Absolute error a few 1e-17 in f64 (a few 1e-8 in f32): the friction
-    /// force `F_c tanh(v / v_ε)` is as exact as the scalar reference's libm `tanh`.
+    /// exponent scaling. Absolute error at most 3.3e-16 in f64 (3 ulp, near `tanh = 0.75`;
+    /// a few 1e-8 in f32): the friction force `F_c tanh(v / v_ε)` is within 1.4e-14 N of the
+    /// scalar reference's libm `tanh` for `F_c` = 40 N.
     #[inline(always)]
     pub fn tanh(self) -> Self {
+        self.tanh_scaled(Vx::splat(S::E::ONE), Vx::splat(S::E::TANH_CLAMP))
+    }
+
+    /// `tanh(x s)` per lane as [`Vx::tanh`] computes `tanh`, with `x_max` (`Real::TANH_CLAMP /
+    /// s`, rounded, or 0 where `s = 0`) the `|x|` beyond which it is ±1. Scaling inside saves
+    /// the chain a multiply: `k = round(-2 |x| s log2 e)` comes from `|x|` by one multiply-add
+    /// that rounds to an integer (adding and subtracting `1.5 · 2^p`, `p` the mantissa bits),
+    /// instead of a multiply, the clamp, a multiply and a rounding.
+    #[inline(always)]
+    pub fn tanh_scaled(self, s: Self, x_max: Self) -> Self {
         let e = S::E::ONE;
-        let clamp = Vx::splat(S::E::TANH_CLAMP);
-        let a = self.abs().min(clamp);
-        if S::kbits(clamp.gt(a)) == 0 {
+        let a = self.abs().min(x_max);
+        if S::kbits(x_max.gt(a)) == 0 {
             // Every lane at the clamp, where the formula below gives ±1 to the last bit
             // (tested): skip it. Friction's tanh(v / v_ε) sits there most of the time.
             return Vx(S::copysign(Vx::<S>::splat(e).0, self.0));
         }
-        let y = a * Vx::splat(-(e + e));
-        let kf = Vx::<S>(S::round((y * Vx::splat(S::E::LOG2E)).0));
+        // -2 |x| s (the factor -2 is exact)
+        let y = a * (s * Vx::splat(-(e + e)));
+        let magic = Vx::splat(S::E::ROUND_MAGIC);
+        let kf = a.mad(s * Vx::splat(-(e + e) * S::E::LOG2E), magic) - magic;
         let r = kf.mad(Vx::splat(-S::E::LN2_HI), y);
         let r = kf.mad(Vx::splat(-S::E::LN2_LO), r);
         let p = poly_estrin(S::E::EXP_POLY, r);
@@ -1098,6 +1115,68 @@ mod tests {
             }
         }
         worst
+    }
+
+    /// `tanh(x / v_ε)` the friction's way (`v_ε` = 5 mm/s and 0.37 mm/s): scale and clamp
+    /// inside, against libm's `tanh` of the scaled argument, across the clamp. This grid is
+    /// finer than [`tanh_error`]'s around `tanh ≈ 0.75`, where the formula's three roundings
+    /// (`1 - e`, `1 + e`, the quotient) reach 3.3e-16 (3 ulp), in [`Vx::tanh`] as here.
+    fn tanh_scaled_error<S: Simd<E = f64>>() -> f64 {
+        let mut worst: f64 = 0.0;
+        for v_eps in [0.005, 3.7e-4] {
+            let s = 1.0 / v_eps;
+            let x_max = f64::TANH_CLAMP * v_eps;
+            let mut buf = [0.0f64; 16];
+            for j in -3000..=3000 {
+                let x = j as f64 * (30.0 * v_eps / 3000.0) + 1e-7;
+                for (k, b) in buf.iter_mut().enumerate() {
+                    *b = x * [1.0, -1.0, 1e-3, 0.7][k % 4] * (1.0 + k as f64 * 1e-3);
+                }
+                let mut out = [0.0f64; 16];
+                for u in 0..16 / S::W {
+                    Vx::<S>::load(&buf, u)
+                        .tanh_scaled(Vx::splat(s), Vx::splat(x_max))
+                        .store(&mut out, u);
+                }
+                for k in 0..16 {
+                    worst = worst.max((out[k] - (buf[k] * s).tanh()).abs());
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn tanh_scaled_matches_libm() {
+        let e = tanh_scaled_error::<Scalar<f64>>();
+        assert!(e < 4e-16, "scalar tanh_scaled error {e:e}");
+        assert!(tanh_scaled_error::<X2<Scalar<f64>>>() < 4e-16);
+        #[cfg(target_arch = "x86_64")]
+        {
+            if super::super::isa::Isa::Avx512.supported() {
+                let e = tanh_scaled_error::<Avx512D>();
+                assert!(e < 4e-16, "avx512 tanh_scaled error {e:e}");
+            }
+            if super::super::isa::Isa::Avx2.supported() {
+                let e = tanh_scaled_error::<Avx2D>();
+                assert!(e < 4e-16, "avx2 tanh_scaled error {e:e}");
+            }
+        }
+        let mut worst32: f64 = 0.0;
+        let (s, x_max) = (200.0f32, f32::TANH_CLAMP * 0.005);
+        for j in -3000..=3000 {
+            let x = (j as f64 * 5e-5) as f32;
+            let t = Vx::<Scalar<f32>>::splat(x)
+                .tanh_scaled(Vx::splat(s), Vx::splat(x_max))
+                .0;
+            worst32 = worst32.max((t as f64 - ((x * s) as f64).tanh()).abs());
+        }
+        assert!(worst32 < 3e-7, "f32 tanh_scaled error {worst32:e}");
+        // no friction: a zero scale and clamp give tanh = ±1 times a zero force, never NaN
+        let z = Vx::<Scalar<f64>>::splat(f64::INFINITY)
+            .tanh_scaled(Vx::splat(0.0), Vx::splat(0.0))
+            .0;
+        assert_eq!(z, 1.0);
     }
 
     #[test]

@@ -245,6 +245,9 @@ pub struct Params<E, const N: usize> {
     pub friction_force: [E; N],
     /// `1/v_ε` of the friction smoothing (s/m).
     pub inv_smoothing_velocity: [E; N],
+    /// `|v|` beyond which the friction's `tanh(v / v_ε)` is ±1 in the lane type:
+    /// `Real::TANH_CLAMP v_ε` (m/s; 0 without friction).
+    pub friction_saturation: [E; N],
     /// Simple profile, per unit sprung mass: `k/M` (1/s²).
     pub s_rate: [E; N],
     /// `c_h/M` (1/s).
@@ -267,6 +270,15 @@ pub struct Params<E, const N: usize> {
     pub half_mass_ratio_neg_m1: [E; N],
     /// `(-M/m - 1) h` (s).
     pub full_mass_ratio_neg_m1: [E; N],
+    /// General profile, the stage inputs' relative velocity `w_k = w + c (z̈_m - z̈_M)` as
+    /// `w + c ΔF_t / m - c (1/m + 1/M) (F_s + F_d)`: `h/(2m)` (s/kg).
+    pub w_tire_half: [E; N],
+    /// `h/m` (s/kg).
+    pub w_tire_full: [E; N],
+    /// `-h/2 (1/m + 1/M)` (s/kg).
+    pub w_susp_half: [E; N],
+    /// `-h (1/m + 1/M)` (s/kg).
+    pub w_susp_full: [E; N],
     /// `-k_t` (N/m).
     pub tire_stiffness_neg: [E; N],
     /// `-c_t` (N s/m).
@@ -366,6 +378,12 @@ impl<E: Real, const N: usize> Params<E, N> {
                     .map(|f| 1.0 / f.smoothing_velocity)
                     .unwrap_or(0.0)
             }),
+            friction_saturation: arr(&|s| {
+                s.damper
+                    .friction
+                    .map(|f| E::TANH_CLAMP.to_f64() * f.smoothing_velocity)
+                    .unwrap_or(0.0)
+            }),
             s_rate: arr(&|s| match s.spring.curve {
                 SpringCurve::Linear { rate } => rate * s.inv_sprung_mass,
                 SpringCurve::Table(_) => 0.0,
@@ -393,6 +411,10 @@ impl<E: Real, const N: usize> Params<E, N> {
             mass_ratio_neg: arr(&|s| -s.inv_unsprung_mass / s.inv_sprung_mass),
             half_mass_ratio_neg_m1: [E::ZERO; N],
             full_mass_ratio_neg_m1: [E::ZERO; N],
+            w_tire_half: arr(&|s| 0.5 * dt * s.inv_unsprung_mass),
+            w_tire_full: arr(&|s| dt * s.inv_unsprung_mass),
+            w_susp_half: arr(&|s| -0.5 * dt * (s.inv_unsprung_mass + s.inv_sprung_mass)),
+            w_susp_full: arr(&|s| -dt * (s.inv_unsprung_mass + s.inv_sprung_mass)),
             tire_stiffness_neg: arr(&|s| -s.tire.stiffness),
             tire_damping_neg: arr(&|s| -s.tire.damping),
             contact_threshold: arr(&|s| {
