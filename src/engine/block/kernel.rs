@@ -348,34 +348,50 @@ fn step_simple<S: Simd, const N: usize, const TC: bool>(
 }
 
 /// What a stage of the general profile gives: `z̈_M`, `z̈_m` (m/s²), `Ḟ_h` (N/s), and the
-/// suspension force `F_s + F_d` and dynamic tire force `ΔF_t` (N) they came from.
+/// forces they came from (N): `F_s + F_d`, `F_s + F_v` (without friction), `ΔF_t`, and the
+/// friction's `tanh(w / v_ε)` (0 without friction).
 #[derive(Clone, Copy)]
 struct Stage<S: Simd> {
     acc_s: Vx<S>,
     acc_u: Vx<S>,
     dfh: Vx<S>,
     fsd: Vx<S>,
+    fsv: Vx<S>,
     ft: Vx<S>,
+    th: Vx<S>,
 }
 
 impl<S: Simd> Stage<S> {
     /// The next stage's relative velocity `w + c (z̈_m - z̈_M)`, written as
-    /// `w + (c/m) ΔF_t - c (1/m + 1/M)(F_s + F_d)` so that the suspension force reaches it in
-    /// one multiply-add (`c = h/2`: the `half` coefficients, `c = h`: `full`).
+    /// `w + (c/m) ΔF_t - c (1/m + 1/M)(F_s + F_v) - c (1/m + 1/M) F_c tanh(w / v_ε)` so that
+    /// the friction's `tanh`, where the longest chain ends, reaches it in one multiply-add
+    /// (`c = h/2`: the `half` coefficients, `c = h`: `full`).
     #[inline(always)]
-    fn w_next<const N: usize>(
+    fn w_next<const N: usize, const FR: bool>(
         &self,
         p: &Params<S::E, N>,
         u: usize,
         full: bool,
         w0: Vx<S>,
     ) -> Vx<S> {
-        let (kt, ks) = if full {
-            (lanes!(p.w_tire_full, u), lanes!(p.w_susp_full, u))
+        let (kt, ks, kf) = if full {
+            (
+                lanes!(p.w_tire_full, u),
+                lanes!(p.w_susp_full, u),
+                lanes!(p.w_fric_full, u),
+            )
         } else {
-            (lanes!(p.w_tire_half, u), lanes!(p.w_susp_half, u))
+            (
+                lanes!(p.w_tire_half, u),
+                lanes!(p.w_susp_half, u),
+                lanes!(p.w_fric_half, u),
+            )
         };
-        ks.mad(self.fsd, kt.mad(self.ft, w0))
+        if FR {
+            kf.mad(self.th, ks.mad(self.fsv, kt.mad(self.ft, w0)))
+        } else {
+            ks.mad(self.fsd, kt.mad(self.ft, w0))
+        }
     }
 }
 
@@ -397,10 +413,16 @@ fn acc_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
     let fs = spring_raw::<S, N>(p, u, x) - lanes!(p.spring_offset, u);
     let fstatic = hinge_sum::<S, N>(&p.damper, u, w);
     let fv = if HY { fh } else { fstatic };
-    let fsd = if FR {
-        lanes!(p.friction_force, u).mad(friction_tanh::<S, N>(p, u, w), fs + fv)
+    let fsv = fs + fv;
+    let th = if FR {
+        friction_tanh::<S, N>(p, u, w)
     } else {
-        fs + fv
+        Vx::splat(S::E::ZERO)
+    };
+    let fsd = if FR {
+        lanes!(p.friction_force, u).mad(th, fsv)
+    } else {
+        fsv
     };
     let ft = lanes!(p.tire_damping_neg, u)
         .mad(vu, lanes!(p.tire_stiffness_neg, u).mad(zu, rr))
@@ -415,7 +437,9 @@ fn acc_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
         acc_u: (ft - fsd) * lanes!(p.inv_unsprung_mass, u),
         dfh,
         fsd,
+        fsv,
         ft,
+        th,
     }
 }
 
@@ -440,7 +464,7 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
     let k1 = acc_general::<S, N, HY, FR>(p, pu, x0, w0, s.zu, s.vu, s.fh, r0);
     let r_mid = road_term::<S, N, true, true>(p, pu, u, &r.z_mid, &r.v_mid);
     let vu2 = c.hh.mad(k1.acc_u, s.vu);
-    let w2 = k1.w_next(p, pu, false, w0);
+    let w2 = k1.w_next::<N, FR>(p, pu, false, w0);
     let fh2 = if HY { c.hh.mad(k1.dfh, s.fh) } else { zero };
     let k2 = acc_general::<S, N, HY, FR>(
         p,
@@ -453,7 +477,7 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
         r_mid,
     );
     let vu3 = c.hh.mad(k2.acc_u, s.vu);
-    let w3 = k2.w_next(p, pu, false, w0);
+    let w3 = k2.w_next::<N, FR>(p, pu, false, w0);
     let fh3 = if HY { c.hh.mad(k2.dfh, s.fh) } else { zero };
     let k3 = acc_general::<S, N, HY, FR>(
         p,
@@ -471,7 +495,7 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
         p,
         pu,
         c.h.mad(w3, x0),
-        k3.w_next(p, pu, true, w0),
+        k3.w_next::<N, FR>(p, pu, true, w0),
         c.h.mad(vu3, s.zu),
         c.h.mad(k3.acc_u, s.vu),
         fh4,

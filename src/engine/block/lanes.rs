@@ -363,11 +363,13 @@ impl<S: Simd> Vx<S> {
 
     /// `tanh` per lane, branch-free: `tanh x = sign(x) (1 - e) / (1 + e)`, `e = exp(-2|x|)`
     /// with `|x|` clamped where `tanh` is 1 to the lane type's precision; `exp y` is
-    /// `2^k exp(r)`, `k = round(y / ln 2)`, `r = y - k ln 2` (Cody-Waite, two-part `ln 2`),
+    /// `2^k exp(r)`, `k = round(y / ln 2)`, `r = y - k ln 2` (one fused multiply-add, or
+    /// Cody-Waite's two-part `ln 2` without fused multiply-adds),
     /// `exp r` by its Taylor polynomial (f64: degree 13, truncation below 5e-18), `2^k` by
-    /// exponent scaling. Absolute error at most 3.3e-16 in f64 (3 ulp, near `tanh = 0.75`;
-    /// a few 1e-8 in f32): the friction force `F_c tanh(v / v_ε)` is within 1.4e-14 N of the
-    /// scalar reference's libm `tanh` for `F_c` = 40 N.
+    /// exponent scaling. Absolute error below 4e-16 in f64 (the tests' worst: 3.3e-16, 3 ulp
+    /// near `tanh = 0.75`, from the roundings of `1 - e`, `1 + e` and the quotient; a few 1e-8
+    /// in f32): the friction force `F_c tanh(v / v_ε)` is within 1.6e-14 N of the scalar
+    /// reference's libm `tanh` for `F_c` = 40 N.
     #[inline(always)]
     pub fn tanh(self) -> Self {
         self.tanh_scaled(Vx::splat(S::E::ONE), Vx::splat(S::E::TANH_CLAMP))
@@ -391,8 +393,15 @@ impl<S: Simd> Vx<S> {
         let y = a * (s * Vx::splat(-(e + e)));
         let magic = Vx::splat(S::E::ROUND_MAGIC);
         let kf = a.mad(s * Vx::splat(-(e + e) * S::E::LOG2E), magic) - magic;
-        let r = kf.mad(Vx::splat(-S::E::LN2_HI), y);
-        let r = kf.mad(Vx::splat(-S::E::LN2_LO), r);
+        let r = if S::FMA {
+            // one fused multiply-add with `ln 2` rounded (2.3e-17 off in f64): `r` is off by
+            // `|k| 2.3e-17`, `tanh` by at most `2 e |k| 2.3e-17 < 3.3e-17` (`e < 2^(k+1/2)`)
+            kf.mad(Vx::splat(-(S::E::LN2_HI + S::E::LN2_LO)), y)
+        } else {
+            // Cody-Waite: `k LN2_HI` is exact, so is `y - k LN2_HI`
+            let r = kf.mad(Vx::splat(-S::E::LN2_HI), y);
+            kf.mad(Vx::splat(-S::E::LN2_LO), r)
+        };
         let p = poly_estrin(S::E::EXP_POLY, r);
         let ex = Vx::<S>(S::scale2(p.0, kf.0));
         let one = Vx::splat(e);
@@ -1181,17 +1190,17 @@ mod tests {
 
     #[test]
     fn tanh_matches_libm() {
-        assert!(tanh_error::<Scalar<f64>>() < 3e-16);
-        assert!(tanh_error::<X2<Scalar<f64>>>() < 3e-16);
+        assert!(tanh_error::<Scalar<f64>>() < 4e-16);
+        assert!(tanh_error::<X2<Scalar<f64>>>() < 4e-16);
         #[cfg(target_arch = "x86_64")]
         {
             if super::super::isa::Isa::Avx512.supported() {
                 let e = tanh_error::<Avx512D>();
-                assert!(e < 3e-16, "avx512 tanh error {e:e}");
+                assert!(e < 4e-16, "avx512 tanh error {e:e}");
             }
             if super::super::isa::Isa::Avx2.supported() {
                 let e = tanh_error::<Avx2D>();
-                assert!(e < 3e-16, "avx2 tanh error {e:e}");
+                assert!(e < 4e-16, "avx2 tanh error {e:e}");
             }
         }
         let mut worst32: f64 = 0.0;

@@ -279,6 +279,11 @@ pub struct Params<E, const N: usize> {
     pub w_susp_half: [E; N],
     /// `-h (1/m + 1/M)` (s/kg).
     pub w_susp_full: [E; N],
+    /// `-h/2 (1/m + 1/M) F_c`: the friction's `tanh` straight into the next stage's relative
+    /// velocity (m/s).
+    pub w_fric_half: [E; N],
+    /// `-h (1/m + 1/M) F_c` (m/s).
+    pub w_fric_full: [E; N],
     /// `-k_t` (N/m).
     pub tire_stiffness_neg: [E; N],
     /// `-c_t` (N s/m).
@@ -415,6 +420,14 @@ impl<E: Real, const N: usize> Params<E, N> {
             w_tire_full: arr(&|s| dt * s.inv_unsprung_mass),
             w_susp_half: arr(&|s| -0.5 * dt * (s.inv_unsprung_mass + s.inv_sprung_mass)),
             w_susp_full: arr(&|s| -dt * (s.inv_unsprung_mass + s.inv_sprung_mass)),
+            w_fric_half: arr(&|s| {
+                let fc = s.damper.friction.map(|f| f.force).unwrap_or(0.0);
+                -0.5 * dt * (s.inv_unsprung_mass + s.inv_sprung_mass) * fc
+            }),
+            w_fric_full: arr(&|s| {
+                let fc = s.damper.friction.map(|f| f.force).unwrap_or(0.0);
+                -dt * (s.inv_unsprung_mass + s.inv_sprung_mass) * fc
+            }),
             tire_stiffness_neg: arr(&|s| -s.tire.stiffness),
             tire_damping_neg: arr(&|s| -s.tire.damping),
             contact_threshold: arr(&|s| {
