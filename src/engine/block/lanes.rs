@@ -1107,6 +1107,29 @@ mod x86 {
 mod tests {
     use super::*;
 
+    /// `$err::<S>()` below `$bound` for every f64 register type this machine runs.
+    macro_rules! assert_f64_isas {
+        ($err:ident, $bound:expr) => {{
+            #[allow(unused_mut)]
+            let mut errs = vec![
+                ("scalar", $err::<Scalar<f64>>()),
+                ("x2", $err::<X2<Scalar<f64>>>()),
+            ];
+            #[cfg(target_arch = "x86_64")]
+            {
+                if super::super::isa::Isa::Avx512.supported() {
+                    errs.push(("avx512", $err::<Avx512D>()));
+                }
+                if super::super::isa::Isa::Avx2.supported() {
+                    errs.push(("avx2", $err::<Avx2D>()));
+                }
+            }
+            for (isa, e) in errs {
+                assert!(e < $bound, "{isa} {}: {e:e}", stringify!($err));
+            }
+        }};
+    }
+
     fn tanh_error<S: Simd<E = f64>>() -> f64 {
         let mut worst: f64 = 0.0;
         let mut buf = [0.0f64; 16];
@@ -1157,20 +1180,7 @@ mod tests {
 
     #[test]
     fn tanh_scaled_matches_libm() {
-        let e = tanh_scaled_error::<Scalar<f64>>();
-        assert!(e < 4e-16, "scalar tanh_scaled error {e:e}");
-        assert!(tanh_scaled_error::<X2<Scalar<f64>>>() < 4e-16);
-        #[cfg(target_arch = "x86_64")]
-        {
-            if super::super::isa::Isa::Avx512.supported() {
-                let e = tanh_scaled_error::<Avx512D>();
-                assert!(e < 4e-16, "avx512 tanh_scaled error {e:e}");
-            }
-            if super::super::isa::Isa::Avx2.supported() {
-                let e = tanh_scaled_error::<Avx2D>();
-                assert!(e < 4e-16, "avx2 tanh_scaled error {e:e}");
-            }
-        }
+        assert_f64_isas!(tanh_scaled_error, 4e-16);
         let mut worst32: f64 = 0.0;
         let (s, x_max) = (200.0f32, f32::TANH_CLAMP * 0.005);
         for j in -3000..=3000 {
@@ -1190,19 +1200,7 @@ mod tests {
 
     #[test]
     fn tanh_matches_libm() {
-        assert!(tanh_error::<Scalar<f64>>() < 4e-16);
-        assert!(tanh_error::<X2<Scalar<f64>>>() < 4e-16);
-        #[cfg(target_arch = "x86_64")]
-        {
-            if super::super::isa::Isa::Avx512.supported() {
-                let e = tanh_error::<Avx512D>();
-                assert!(e < 4e-16, "avx512 tanh error {e:e}");
-            }
-            if super::super::isa::Isa::Avx2.supported() {
-                let e = tanh_error::<Avx2D>();
-                assert!(e < 4e-16, "avx2 tanh error {e:e}");
-            }
-        }
+        assert_f64_isas!(tanh_error, 4e-16);
         let mut worst32: f64 = 0.0;
         for j in -3000..=3000 {
             let x = (j as f64 * 0.004) as f32;
