@@ -361,25 +361,20 @@ impl<S: Simd> Vx<S> {
         Vx(S::select(k, a.0, b.0))
     }
 
-    /// `tanh` per lane, branch-free: `tanh x = sign(x) (1 - e) / (1 + e)`, `e = exp(-2|x|)`
-    /// with `|x|` clamped where `tanh` is 1 to the lane type's precision; `exp y` is
-    /// `2^k exp(r)`, `k = round(y / ln 2)`, `r = y - k ln 2` (one fused multiply-add, or
-    /// Cody-Waite's two-part `ln 2` without fused multiply-adds),
-    /// `exp r` by its Taylor polynomial (f64: degree 13, truncation below 5e-18), `2^k` by
-    /// exponent scaling. Absolute error below 4e-16 in f64 (the tests' worst: 3.3e-16, 3 ulp
-    /// near `tanh = 0.75`, from the roundings of `1 - e`, `1 + e` and the quotient; a few 1e-8
-    /// in f32): the friction force `F_c tanh(v / v_ε)` is within 1.6e-14 N of the scalar
-    /// reference's libm `tanh` for `F_c` = 40 N.
-    #[inline(always)]
-    pub fn tanh(self) -> Self {
-        self.tanh_scaled(Vx::splat(S::E::ONE), Vx::splat(S::E::TANH_CLAMP))
-    }
-
-    /// `tanh(x s)` per lane as [`Vx::tanh`] computes `tanh`, with `x_max` (`Real::TANH_CLAMP /
-    /// s`, rounded, or 0 where `s = 0`) the `|x|` beyond which it is ±1. Scaling inside saves
-    /// the chain a multiply: `k = round(-2 |x| s log2 e)` comes from `|x|` by one multiply-add
-    /// that rounds to an integer (adding and subtracting `1.5 · 2^p`, `p` the mantissa bits),
-    /// instead of a multiply, the clamp, a multiply and a rounding.
+    /// `tanh(x s)` per lane, branch-free: `tanh y = sign(y) (1 - e) / (1 + e)`, `e = exp(-2|y|)`
+    /// with `|x|` clamped at `x_max` (`Real::TANH_CLAMP / s`, rounded, or 0 where `s = 0`),
+    /// beyond which `tanh` is ±1 to the lane type's precision; `exp z` is `2^k exp(r)`,
+    /// `k = round(z / ln 2)`, `r = z - k ln 2` (one fused multiply-add, or Cody-Waite's
+    /// two-part `ln 2` without fused multiply-adds), `exp r` by its Taylor polynomial (f64:
+    /// degree 13, truncation below 5e-18), `2^k` by exponent scaling. Absolute error below
+    /// 4e-16 in f64 (the tests' worst: 3.3e-16, 3 ulp near `tanh = 0.75`, from the roundings
+    /// of `1 - e`, `1 + e` and the quotient; a few 1e-8 in f32): the friction force
+    /// `F_c tanh(v / v_ε)` is within 1.6e-14 N of the scalar reference's libm `tanh` for
+    /// `F_c` = 40 N.
+    ///
+    /// Scaling inside saves the chain a multiply: `k = round(-2 |x| s log2 e)` comes from `|x|`
+    /// by one multiply-add that rounds to an integer (adding and subtracting `1.5 · 2^p`, `p`
+    /// the mantissa bits), instead of a multiply, the clamp, a multiply and a rounding.
     #[inline(always)]
     pub fn tanh_scaled(self, s: Self, x_max: Self) -> Self {
         let e = S::E::ONE;
@@ -1128,6 +1123,13 @@ mod tests {
                 assert!(e < $bound, "{isa} {}: {e:e}", stringify!($err));
             }
         }};
+    }
+
+    impl<S: Simd> Vx<S> {
+        /// `tanh x`: [`Vx::tanh_scaled`] with scale 1 (the kernel always scales).
+        fn tanh(self) -> Self {
+            self.tanh_scaled(Vx::splat(S::E::ONE), Vx::splat(S::E::TANH_CLAMP))
+        }
     }
 
     fn tanh_error<S: Simd<E = f64>>() -> f64 {

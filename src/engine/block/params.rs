@@ -307,6 +307,8 @@ impl<E: Real, const N: usize> Params<E, N> {
             a
         };
         let inf = f64::INFINITY;
+        let friction_force = |s: &System<f64>| s.damper.friction.map(|f| f.force).unwrap_or(0.0);
+        let inv_masses = |s: &System<f64>| s.inv_unsprung_mass + s.inv_sprung_mass;
         let spring_curves: Vec<Hinges> = (0..N)
             .map(|i| {
                 let s = &lane(i).spring;
@@ -376,7 +378,7 @@ impl<E: Real, const N: usize> Params<E, N> {
                     .map(|h| 1.0 / h.time_constant)
                     .unwrap_or(0.0)
             }),
-            friction_force: arr(&|s| s.damper.friction.map(|f| f.force).unwrap_or(0.0)),
+            friction_force: arr(&friction_force),
             inv_smoothing_velocity: arr(&|s| {
                 s.damper
                     .friction
@@ -418,16 +420,10 @@ impl<E: Real, const N: usize> Params<E, N> {
             full_mass_ratio_neg_m1: [E::ZERO; N],
             w_tire_half: arr(&|s| 0.5 * dt * s.inv_unsprung_mass),
             w_tire_full: arr(&|s| dt * s.inv_unsprung_mass),
-            w_susp_half: arr(&|s| -0.5 * dt * (s.inv_unsprung_mass + s.inv_sprung_mass)),
-            w_susp_full: arr(&|s| -dt * (s.inv_unsprung_mass + s.inv_sprung_mass)),
-            w_fric_half: arr(&|s| {
-                let fc = s.damper.friction.map(|f| f.force).unwrap_or(0.0);
-                -0.5 * dt * (s.inv_unsprung_mass + s.inv_sprung_mass) * fc
-            }),
-            w_fric_full: arr(&|s| {
-                let fc = s.damper.friction.map(|f| f.force).unwrap_or(0.0);
-                -dt * (s.inv_unsprung_mass + s.inv_sprung_mass) * fc
-            }),
+            w_susp_half: arr(&|s| -0.5 * dt * inv_masses(s)),
+            w_susp_full: arr(&|s| -dt * inv_masses(s)),
+            w_fric_half: arr(&|s| -0.5 * dt * inv_masses(s) * friction_force(s)),
+            w_fric_full: arr(&|s| -dt * inv_masses(s) * friction_force(s)),
             tire_stiffness_neg: arr(&|s| -s.tire.stiffness),
             tire_damping_neg: arr(&|s| -s.tire.damping),
             contact_threshold: arr(&|s| {
