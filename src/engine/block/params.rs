@@ -100,25 +100,36 @@ impl Hinges {
     }
 
     /// The hinge form of the table through `(x, y)` (strictly increasing `x`, end slopes
-    /// continued), anchored at the segment the reference evaluates at `x = 0`.
+    /// continued), anchored at the segment the reference evaluates at `x = 0`. Points where
+    /// the slope does not change (to 16 ulp) give no hinge.
     pub fn table(x: &[f64], y: &[f64]) -> Self {
         let n = x.len();
         let s: Vec<f64> = (0..n - 1)
             .map(|j| (y[j + 1] - y[j]) / (x[j + 1] - x[j]))
             .collect();
         let a = x.partition_point(|&xi| xi <= 0.0).clamp(1, n - 1) - 1;
+        // A point between two segments whose slopes agree to rounding (the table's points lie
+        // on one line there, as in a digressive damper table given at round velocities) is no
+        // hinge: its `Δs`, a few ulp of the slope, would add two operations to every
+        // evaluation and change the curve by less than the rounding of the sum itself.
+        let collinear =
+            |d: f64, k: usize| d.abs() <= 16.0 * f64::EPSILON * s[k].abs().max(s[k - 1].abs());
         let mut c = y[a] - s[a] * x[a];
         let mut right = vec![];
         let mut left = vec![];
         for k in a + 1..n - 1 {
             let d = s[k] - s[k - 1];
-            right.push((x[k], d));
-            c -= d * x[k];
+            if !collinear(d, k) {
+                right.push((x[k], d));
+                c -= d * x[k];
+            }
         }
         for k in 1..=a {
             let d = s[k - 1] - s[k];
-            left.push((x[k], d));
-            c -= d * x[k];
+            if !collinear(d, k) {
+                left.push((x[k], d));
+                c -= d * x[k];
+            }
         }
         Self {
             slope: s[a],
@@ -462,5 +473,65 @@ impl<E: Real, const N: usize> Params<E, N> {
             p.full_mass_ratio_neg_m1[i] = c(dt * r);
         }
         p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Hinges;
+    use crate::model::PiecewiseLinear;
+
+    /// The hinge form against the reference's interpolation, on and between the points and
+    /// beyond both ends: the largest difference (in units of the table's largest |y|).
+    fn worst(x: &[f64], y: &[f64]) -> (Hinges, f64) {
+        let h = Hinges::table(x, y);
+        let t = PiecewiseLinear::new(x.to_vec(), y.to_vec());
+        let (lo, hi) = (x[0] - 0.5, x[x.len() - 1] + 0.5);
+        let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut w: f64 = 0.0;
+        for j in 0..=20_000 {
+            let v = lo + (hi - lo) * j as f64 / 20_000.0;
+            w = w.max((h.eval(v) - t.eval(v)).abs() / scale);
+        }
+        for &v in x {
+            w = w.max((h.eval(v) - t.eval(v)).abs() / scale);
+        }
+        (h, w)
+    }
+
+    #[test]
+    fn collinear_points_give_no_hinge() {
+        // the bench maps' damper (m/s, N): 2300 and 1180 N s/m in compression, 3300 and
+        // 1700 in rebound, the knees at ±0.2 m/s, given at twelve round velocities
+        let v = [
+            -1.0, -0.5, -0.3, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0,
+        ];
+        let f = [
+            -2020.0, -1170.0, -830.0, -660.0, -330.0, -165.0, 0.0, 115.0, 230.0, 460.0, 578.0,
+            814.0, 1404.0,
+        ];
+        let (h, w) = worst(&v, &f);
+        // the knees at ±0.2 and the change of slope at rest
+        let mut knots: Vec<f64> = h.right.iter().chain(&h.left).map(|k| k.0).collect();
+        knots.sort_by(f64::total_cmp);
+        assert_eq!(knots, vec![-0.2, 0.0, 0.2], "{h:?}");
+        assert!(w < 1e-14, "hinge form off the table by {w:e}");
+        // moved by one part in 1e12, the point at 0.1 m/s is a hinge again, and a second
+        // one appears at 0.05 m/s (the segment between them changed slope)
+        let mut f2 = f;
+        f2[8] *= 1.0 + 1e-12;
+        let (h2, w2) = worst(&v, &f2);
+        assert_eq!(h2.right.len() + h2.left.len(), 5, "{h2:?}");
+        assert!(w2 < 1e-14, "hinge form off the table by {w2:e}");
+    }
+
+    #[test]
+    fn distinct_slopes_keep_every_hinge() {
+        // a spring table (m, N) whose slopes all differ
+        let x = [-0.1, -0.05, 0.0, 0.05, 0.10, 0.15, 0.20];
+        let y = [-2600.0, -1250.0, 0.0, 1230.0, 2480.0, 3760.0, 5060.0];
+        let (h, w) = worst(&x, &y);
+        assert_eq!(h.right.len() + h.left.len(), x.len() - 2, "{h:?}");
+        assert!(w < 1e-14, "hinge form off the table by {w:e}");
     }
 }
