@@ -228,7 +228,21 @@ impl<S: Simd> Steps<S> {
 /// `x + h/6 (k_1 + 2 (k_2 + k_3) + k_4)` with `k_2 + k_3` given, the reference's association.
 #[inline(always)]
 fn rk4_sum<S: Simd>(c: &Steps<S>, k1: Vx<S>, k23: Vx<S>, k4: Vx<S>, x: Vx<S>) -> Vx<S> {
-    c.h6.mad(k23.mad(c.two, k1) + k4, x)
+    rk4_scaled(c, c.h6, k1, k23, k4, x)
+}
+
+/// `x + a (k_1 + 2 (k_2 + k_3) + k_4)`: [`rk4_sum`] of stage values `k_i` that are the
+/// derivatives' `a / (h/6)` multiples (forces, with `a = h / (6 M)`, …).
+#[inline(always)]
+fn rk4_scaled<S: Simd>(
+    c: &Steps<S>,
+    a: Vx<S>,
+    k1: Vx<S>,
+    k23: Vx<S>,
+    k4: Vx<S>,
+    x: Vx<S>,
+) -> Vx<S> {
+    a.mad(k23.mad(c.two, k1) + k4, x)
 }
 
 /// The simple profile's coefficients of one chunk (see [`step_simple`]).
@@ -347,15 +361,16 @@ fn step_simple<S: Simd, const N: usize, const TC: bool>(
     (out, r_end)
 }
 
-/// What a stage of the general profile gives: `z̈_M`, `z̈_m` (m/s²), `Ḟ_h` (N/s), and the
-/// forces they came from (N): `F_s + F_d`, `F_s + F_v` (without friction), `ΔF_t`, and the
-/// friction's `tanh(w / v_ε)` (0 without friction).
+/// What a stage of the general profile gives, in forces (N): `F_s + F_d` (on the sprung
+/// mass), `ΔF_t - F_s - F_d` (on the unsprung mass), `F_s + F_v` (without friction), `ΔF_t`,
+/// the hysteresis lag's drive `hinges(w) - F_h` (0 without hysteresis) and the friction's
+/// `tanh(w / v_ε)` (0 without friction). The step scales the forces by `1/M`, `1/m`, `1/τ`
+/// once, folded into its increments' coefficients, rather than once per stage.
 #[derive(Clone, Copy)]
 struct Stage<S: Simd> {
-    acc_s: Vx<S>,
-    acc_u: Vx<S>,
-    dfh: Vx<S>,
     fsd: Vx<S>,
+    fu: Vx<S>,
+    lag: Vx<S>,
     fsv: Vx<S>,
     ft: Vx<S>,
     th: Vx<S>,
@@ -427,16 +442,15 @@ fn acc_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
     let ft = lanes!(p.tire_damping_neg, u)
         .mad(vu, lanes!(p.tire_stiffness_neg, u).mad(zu, rr))
         .max(lanes!(p.tire_floor, u));
-    let dfh = if HY {
-        (fstatic - fh) * lanes!(p.inv_time_constant, u)
+    let lag = if HY {
+        fstatic - fh
     } else {
         Vx::splat(S::E::ZERO)
     };
     Stage {
-        acc_s: fsd * lanes!(p.inv_sprung_mass, u),
-        acc_u: (ft - fsd) * lanes!(p.inv_unsprung_mass, u),
-        dfh,
         fsd,
+        fu: ft - fsd,
+        lag,
         fsv,
         ft,
         th,
@@ -459,13 +473,14 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
     r: &StepRoad<S::E, N>,
 ) -> (St<S>, Vx<S>) {
     let zero = Vx::splat(S::E::ZERO);
+    let lag_half = lanes!(p.lag_half, pu);
     let x0 = s.zu - s.zs;
     let w0 = s.vu - s.vs;
     let k1 = acc_general::<S, N, HY, FR>(p, pu, x0, w0, s.zu, s.vu, s.fh, r0);
     let r_mid = road_term::<S, N, true, true>(p, pu, u, &r.z_mid, &r.v_mid);
-    let vu2 = c.hh.mad(k1.acc_u, s.vu);
+    let vu2 = lanes!(p.w_tire_half, pu).mad(k1.fu, s.vu);
     let w2 = k1.w_next::<N, FR>(p, pu, false, w0);
-    let fh2 = if HY { c.hh.mad(k1.dfh, s.fh) } else { zero };
+    let fh2 = if HY { lag_half.mad(k1.lag, s.fh) } else { zero };
     let k2 = acc_general::<S, N, HY, FR>(
         p,
         pu,
@@ -476,9 +491,9 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
         fh2,
         r_mid,
     );
-    let vu3 = c.hh.mad(k2.acc_u, s.vu);
+    let vu3 = lanes!(p.w_tire_half, pu).mad(k2.fu, s.vu);
     let w3 = k2.w_next::<N, FR>(p, pu, false, w0);
-    let fh3 = if HY { c.hh.mad(k2.dfh, s.fh) } else { zero };
+    let fh3 = if HY { lag_half.mad(k2.lag, s.fh) } else { zero };
     let k3 = acc_general::<S, N, HY, FR>(
         p,
         pu,
@@ -490,26 +505,37 @@ fn step_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
         r_mid,
     );
     let r_end = road_term::<S, N, true, true>(p, pu, u, &r.z_end, &r.v_end);
-    let fh4 = if HY { c.h.mad(k3.dfh, s.fh) } else { zero };
+    let fh4 = if HY {
+        lanes!(p.lag_full, pu).mad(k3.lag, s.fh)
+    } else {
+        zero
+    };
     let k4 = acc_general::<S, N, HY, FR>(
         p,
         pu,
         c.h.mad(w3, x0),
         k3.w_next::<N, FR>(p, pu, true, w0),
         c.h.mad(vu3, s.zu),
-        c.h.mad(k3.acc_u, s.vu),
+        lanes!(p.w_tire_full, pu).mad(k3.fu, s.vu),
         fh4,
         r_end,
     );
-    let sa23 = k2.acc_s + k3.acc_s;
-    let ua23 = k2.acc_u + k3.acc_u;
+    let s23 = k2.fsd + k3.fsd;
+    let u23 = k2.fu + k3.fu;
     let out = St {
-        zs: c.h26.mad(k1.acc_s + sa23, c.h.mad(s.vs, s.zs)),
-        vs: rk4_sum(c, k1.acc_s, sa23, k4.acc_s, s.vs),
-        zu: c.h26.mad(k1.acc_u + ua23, c.h.mad(s.vu, s.zu)),
-        vu: rk4_sum(c, k1.acc_u, ua23, k4.acc_u, s.vu),
+        zs: lanes!(p.rk4_zs, pu).mad(k1.fsd + s23, c.h.mad(s.vs, s.zs)),
+        vs: rk4_scaled(c, lanes!(p.rk4_vs, pu), k1.fsd, s23, k4.fsd, s.vs),
+        zu: lanes!(p.rk4_zu, pu).mad(k1.fu + u23, c.h.mad(s.vu, s.zu)),
+        vu: rk4_scaled(c, lanes!(p.rk4_vu, pu), k1.fu, u23, k4.fu, s.vu),
         fh: if HY {
-            rk4_sum(c, k1.dfh, k2.dfh + k3.dfh, k4.dfh, s.fh)
+            rk4_scaled(
+                c,
+                lanes!(p.rk4_fh, pu),
+                k1.lag,
+                k2.lag + k3.lag,
+                k4.lag,
+                s.fh,
+            )
         } else {
             s.fh
         },

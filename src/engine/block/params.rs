@@ -250,8 +250,6 @@ pub struct Params<E, const N: usize> {
     pub spring_offset: [E; N],
     /// Damper static characteristic as hinges (general profile): velocity (m/s) → force (N).
     pub damper: LaneHinges<E, N>,
-    /// `1/τ` of the hysteresis lag (1/s).
-    pub inv_time_constant: [E; N],
     /// Friction force `F_c` (N).
     pub friction_force: [E; N],
     /// `1/v_ε` of the friction smoothing (s/m).
@@ -295,6 +293,22 @@ pub struct Params<E, const N: usize> {
     pub w_fric_half: [E; N],
     /// `-h (1/m + 1/M) F_c` (m/s).
     pub w_fric_full: [E; N],
+    /// General profile, the hysteresis lag's stage inputs `F_h + c (hinges(w) - F_h) / τ`:
+    /// `h / (2τ)` (1).
+    pub lag_half: [E; N],
+    /// `h / τ` (1).
+    pub lag_full: [E; N],
+    /// General profile, the RK4 sums in forces: `z_M' = z_M + h ż_M + (h²/6M) Σ F`:
+    /// `h² / (6M)` (s²/kg).
+    pub rk4_zs: [E; N],
+    /// `ż_M' = ż_M + (h/6M)(F_1 + 2 F_2 + 2 F_3 + F_4)`: `h / (6M)` (s/kg).
+    pub rk4_vs: [E; N],
+    /// `h² / (6m)` (s²/kg).
+    pub rk4_zu: [E; N],
+    /// `h / (6m)` (s/kg).
+    pub rk4_vu: [E; N],
+    /// `F_h' = F_h + (h/6τ)(lag drives)`: `h / (6τ)` (1).
+    pub rk4_fh: [E; N],
     /// `-k_t` (N/m).
     pub tire_stiffness_neg: [E; N],
     /// `-c_t` (N s/m).
@@ -320,6 +334,12 @@ impl<E: Real, const N: usize> Params<E, N> {
         let inf = f64::INFINITY;
         let friction_force = |s: &System<f64>| s.damper.friction.map(|f| f.force).unwrap_or(0.0);
         let inv_masses = |s: &System<f64>| s.inv_unsprung_mass + s.inv_sprung_mass;
+        let inv_time_constant = |s: &System<f64>| {
+            s.damper
+                .hysteresis
+                .map(|h| 1.0 / h.time_constant)
+                .unwrap_or(0.0)
+        };
         let spring_curves: Vec<Hinges> = (0..N)
             .map(|i| {
                 let s = &lane(i).spring;
@@ -383,12 +403,6 @@ impl<E: Real, const N: usize> Params<E, N> {
             }),
             spring_offset: [E::ZERO; N],
             damper: LaneHinges::new(&damper_curves),
-            inv_time_constant: arr(&|s| {
-                s.damper
-                    .hysteresis
-                    .map(|h| 1.0 / h.time_constant)
-                    .unwrap_or(0.0)
-            }),
             friction_force: arr(&friction_force),
             inv_smoothing_velocity: arr(&|s| {
                 s.damper
@@ -435,6 +449,13 @@ impl<E: Real, const N: usize> Params<E, N> {
             w_susp_full: arr(&|s| -dt * inv_masses(s)),
             w_fric_half: arr(&|s| -0.5 * dt * inv_masses(s) * friction_force(s)),
             w_fric_full: arr(&|s| -dt * inv_masses(s) * friction_force(s)),
+            lag_half: arr(&|s| 0.5 * dt * inv_time_constant(s)),
+            lag_full: arr(&|s| dt * inv_time_constant(s)),
+            rk4_zs: arr(&|s| dt * dt / 6.0 * s.inv_sprung_mass),
+            rk4_vs: arr(&|s| dt / 6.0 * s.inv_sprung_mass),
+            rk4_zu: arr(&|s| dt * dt / 6.0 * s.inv_unsprung_mass),
+            rk4_vu: arr(&|s| dt / 6.0 * s.inv_unsprung_mass),
+            rk4_fh: arr(&|s| dt / 6.0 * inv_time_constant(s)),
             tire_stiffness_neg: arr(&|s| -s.tire.stiffness),
             tire_damping_neg: arr(&|s| -s.tire.damping),
             contact_threshold: arr(&|s| {
