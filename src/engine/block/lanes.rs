@@ -82,20 +82,20 @@ impl Real for f64 {
     const LN2_HI: Self = 6.931_471_803_691_238e-1;
     const LN2_LO: Self = 1.908_214_929_270_587_7e-10;
     const ROUND_MAGIC: Self = 6_755_399_441_055_744.0;
-    // 1/13!, …, 1/2!, 1, 1: truncation below 5e-18 relative on |r| <= ln2/2
+    // `1 + r + r² q(r)`, `q` of degree 9 fitted to `(e^r - 1 - r) / r²` at Chebyshev nodes
+    // on |r| <= ln2/2 (`docs/exp_poly.py`, mpmath at 50 digits): 1.7e-17 relative, two
+    // coefficients fewer than the Taylor polynomial of the same accuracy (degree 13)
     const EXP_POLY: &'static [Self] = &[
-        1.0 / 6227020800.0,
-        1.0 / 479001600.0,
-        1.0 / 39916800.0,
-        1.0 / 3628800.0,
-        1.0 / 362880.0,
-        1.0 / 40320.0,
-        1.0 / 5040.0,
-        1.0 / 720.0,
-        1.0 / 120.0,
-        1.0 / 24.0,
-        1.0 / 6.0,
-        0.5,
+        2.5100375832561234e-08,
+        2.7620075879983367e-07,
+        2.7557268480310024e-06,
+        2.4801521322368692e-05,
+        0.00019841269863040545,
+        0.0013888888917196719,
+        0.008333333333330065,
+        0.041666666666624164,
+        0.16666666666666669,
+        0.5000000000000001,
         1.0,
         1.0,
     ];
