@@ -134,6 +134,14 @@ pub fn hinge_sum<S: Simd, const N: usize>(h: &LaneHinges<S::E, N>, u: usize, x: 
 pub fn spring_raw<S: Simd, const N: usize>(p: &Params<S::E, N>, u: usize, x: Vx<S>) -> Vx<S> {
     let zero = Vx::splat(S::E::ZERO);
     let t = hinge_sum::<S, N>(&p.spring, u, x);
+    // no lane in a stop (above the bump stop's gap or the hard limit, below the rebound
+    // stop's engagement): each stop's term below is an exact 0, so skip them
+    if S::kbits(x.gt(lanes!(p.contact_threshold, u)))
+        | S::kbits(lanes!(p.rebound_compression, u).gt(x))
+        == 0
+    {
+        return t;
+    }
     let d = (x - lanes!(p.bump_gap, u)).max(zero);
     let t = d.mad(
         lanes!(p.bump_progression, u).mad(d * d, lanes!(p.bump_stiffness, u)),
