@@ -195,11 +195,10 @@ fn worst(name: &str, got: &[VariantResult], want: &[VariantResult]) -> (f64, f64
     (g, s, ph)
 }
 
-#[test]
-fn full_nonlinear_model_agrees_with_the_scalar_engine() {
-    // every part of the general kernel: table hinges, stops (the bump stop is reached at the
-    // larger amplitudes near wheel hop), hysteresis lag, friction tanh, tire damping, lift-off
-    let tail = format!(
+/// The map of [`full_nonlinear_model_agrees_with_the_scalar_engine`]: two amplitudes (4 mm
+/// stays clear of the stops, 30 mm reaches the bump stop near wheel hop) at 13 frequencies.
+fn nonlinear_map_tail() -> String {
+    format!(
         "{SINE_TAIL}
 [[axis]]
 parameter = \"excitation.amplitude\"
@@ -209,8 +208,13 @@ values = [0.004, 0.03]
 parameter = \"excitation.frequency\"
 log_range = {{ from = 0.8, to = 20.0, steps = 13 }}
 "
-    );
-    let all = jobs(&nonlinear(&tail), None);
+    )
+}
+
+/// Every block engine against the scalar one on the nonlinear map of `car` (the text before
+/// `[excitation]`), which must reach lift-off and the bump stop.
+fn check_nonlinear_map(car: &str) {
+    let all = jobs(&format!("{car}\n{}", nonlinear_map_tail()), None);
     for (name, got, want) in run_both(&all, Precision::F64) {
         let lifted = want
             .iter()
@@ -228,6 +232,85 @@ log_range = {{ from = 0.8, to = 20.0, steps = 13 }}
         assert!(g < 1e-12, "{name}: gain differs by {g:e}");
         assert!(ph < 1e-12, "{name}: phase differs by {ph:e} rad");
         assert!(s < 1e-11, "{name}: statistics differ by {s:e}");
+    }
+}
+
+#[test]
+fn full_nonlinear_model_agrees_with_the_scalar_engine() {
+    // every part of the general kernel: table hinges, stops (the bump stop is reached at the
+    // larger amplitudes near wheel hop), hysteresis lag, friction tanh, tire damping, lift-off
+    check_nonlinear_map(&nonlinear(""));
+}
+
+#[test]
+fn damper_table_of_distinct_slopes_agrees_with_the_scalar_engine() {
+    // the bench damper's points lie on two lines per side (3 hinges); here every one of its 12
+    // points changes the slope, so the kernel sums 11 hinges in its loop
+    let car = nonlinear("")
+        .replace(
+            "force = [115.0, 230.0, 460.0, 578.0, 814.0, 1404.0]",
+            "force = [120.0, 225.0, 430.0, 560.0, 800.0, 1390.0]",
+        )
+        .replace(
+            "force = [165.0, 330.0, 660.0, 830.0, 1170.0, 2020.0]",
+            "force = [170.0, 325.0, 620.0, 805.0, 1150.0, 2000.0]",
+        );
+    assert_ne!(car, nonlinear(""), "the damper table was replaced");
+    check_nonlinear_map(&car);
+}
+
+#[test]
+fn a_lane_gives_the_same_bits_beside_lanes_in_the_stops() {
+    // A chunk skips the stops' terms only when none of its lanes is in a stop; those terms are
+    // exact zeros for a lane clear of the stops, so its results may not depend on whether a
+    // neighbour in its chunk is in one. The small amplitudes run alone, then beside two large
+    // ones, and must agree to the bit. One frequency for all, so that every block shares one
+    // road rotation either way (a block's road generator depends on its frequencies, and
+    // with it the road's last bit).
+    let tail = format!(
+        "{SINE_TAIL}
+[[axis]]
+parameter = \"excitation.amplitude\"
+values = [0.002, 0.003, 0.004, 0.005, 0.035, 0.05]
+
+[[axis]]
+parameter = \"excitation.frequency\"
+values = [8.0]
+"
+    );
+    let both = jobs(&nonlinear(&tail), None);
+    let small: Vec<Job> = both
+        .iter()
+        .filter(|j| j.excitation.max_amplitude() < 0.01)
+        .cloned()
+        .collect();
+    assert_eq!(small.len(), 4);
+    for e in engines(Precision::F64) {
+        let alone = e.run(&small).unwrap();
+        assert!(
+            alone.iter().all(|r| r.observers.stats.on_bump_stop == 0),
+            "{}: the small amplitudes stay clear of the stops",
+            e.label()
+        );
+        let beside = e.run(&both).unwrap();
+        let bumped = beside
+            .iter()
+            .filter(|r| r.observers.stats.on_bump_stop > 0)
+            .count();
+        assert!(bumped > 0, "{}: a neighbour reaches the stop", e.label());
+        let mut matched = 0;
+        for (j, r) in both.iter().zip(&beside) {
+            if let Some(k) = small.iter().position(|s| s.excitation == j.excitation) {
+                let (g, s, ph) = compare(r, &alone[k]);
+                assert!(
+                    g == 0.0 && s == 0.0 && ph == 0.0,
+                    "{}: lane {k} differs beside the stops: gain {g:e}, stats {s:e}, phase {ph:e}",
+                    e.label()
+                );
+                matched += 1;
+            }
+        }
+        assert_eq!(matched, 4, "{}", e.label());
     }
 }
 
