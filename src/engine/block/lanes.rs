@@ -49,7 +49,8 @@ pub trait Real:
     /// `1.5 · 2^p` (`p` the mantissa bits): `x + ROUND_MAGIC - ROUND_MAGIC` is `x` rounded to
     /// the nearest integer (ties to even) for `|x| < 2^(p-1)`.
     const ROUND_MAGIC: Self;
-    /// Taylor coefficients of `exp r` from the highest degree down to `1, 1`.
+    /// Coefficients of a polynomial for `exp r` on `|r| <= ln2/2`, from the highest degree
+    /// down to `1, 1` (f64: fitted at Chebyshev nodes; f32: Taylor).
     const EXP_POLY: &'static [Self];
     /// Rounds an f64 to this type (the `as` conversion: to nearest).
     fn from_f64(x: f64) -> Self;
@@ -365,8 +366,8 @@ impl<S: Simd> Vx<S> {
     /// with `|x|` clamped at `x_max` (`Real::TANH_CLAMP / s`, rounded, or 0 where `s = 0`),
     /// beyond which `tanh` is ±1 to the lane type's precision; `exp z` is `2^k exp(r)`,
     /// `k = round(z / ln 2)`, `r = z - k ln 2` (one fused multiply-add, or Cody-Waite's
-    /// two-part `ln 2` without fused multiply-adds), `exp r` by its Taylor polynomial (f64:
-    /// degree 13, truncation below 5e-18), `2^k` by exponent scaling. Absolute error below
+    /// two-part `ln 2` without fused multiply-adds), `exp r` by [`Real::EXP_POLY`] (f64:
+    /// degree 11, 1.7e-17 relative), `2^k` by exponent scaling. Absolute error below
     /// 4e-16 in f64 (the tests' worst: 3.3e-16, 3 ulp near `tanh = 0.75`, from the roundings
     /// of `1 - e`, `1 + e` and the quotient; a few 1e-8 in f32): the friction force
     /// `F_c tanh(v / v_ε)` is within 1.6e-14 N of the scalar reference's libm `tanh` for

@@ -314,7 +314,9 @@ pub struct Params<E, const N: usize> {
     /// `-c_t` (N s/m).
     pub tire_damping_neg: [E; N],
     /// Bump-contact threshold for the contact statistics: the reference's `in_bump_stop` is
-    /// `x > gap || x > hard`, i.e. `x > min(gap, hard)` (m; `+∞` without stops).
+    /// `x > gap || x > hard`, i.e. `x > min(gap, hard)` (m; `+∞` without stops). The kernel's
+    /// spring also reads it: at or below it (and above the rebound engagement) every stop's
+    /// term is an exact 0, which a chunk with no lane beyond skips.
     pub contact_threshold: [E; N],
 }
 
