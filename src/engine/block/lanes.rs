@@ -52,6 +52,9 @@ pub trait Real:
     /// Coefficients of a polynomial for `exp r` on `|r| <= ln2/2`, from the highest degree
     /// down to `1, 1` (f64: fitted at Chebyshev nodes; f32: Taylor).
     const EXP_POLY: &'static [Self];
+    /// The table form of `exp` for [`Vx::tanh_scaled`] on registers with
+    /// [`Simd::exp2_sixteenths`] (f64 only).
+    const EXP_TABLE: Option<ExpTable<Self>>;
     /// Rounds an f64 to this type (the `as` conversion: to nearest).
     fn from_f64(x: f64) -> Self;
     /// Widens to f64 (exact).
@@ -71,6 +74,48 @@ pub trait Real:
     /// Lanes `u W ..` of `a`, widened to an f64 register of `D`.
     fn widen<D: Simd<E = f64>, const N: usize>(a: &[Self; N], u: usize) -> Vx<D>;
 }
+
+/// `exp y = 2^(k/16) exp r`, `k = round(16 y / ln 2)`, `r = y - k ln2/16`, `|r| <= ln2/32`:
+/// the reduction of [`Vx::tanh_scaled`] where the register looks up `2^(j/16)` in a table
+/// of 16 ([`Simd::exp2_sixteenths`]). The polynomial is 5 coefficients shorter than
+/// [`Real::EXP_POLY`], two multiply-add levels less deep, for the same accuracy.
+#[derive(Clone, Copy, Debug)]
+pub struct ExpTable<E: 'static> {
+    /// `16 log2 e`.
+    pub log2e_16: E,
+    /// `ln 2 / 16`, rounded.
+    pub ln2_16: E,
+    /// `exp r` on `|r| <= ln2/32`, from the highest degree down to `1, 1`.
+    pub poly: &'static [E],
+}
+
+/// `2^(j/16)` for `j = 0..15`, rounded to nearest (`docs/exp_poly.py`, mpmath at 50 digits).
+pub const EXP2_SIXTEENTHS: [f64; 16] = [
+    1.0,
+    1.0442737824274138,
+    1.0905077326652577,
+    1.1387886347566916,
+    1.189207115002721,
+    1.241857812073484,
+    1.2968395546510096,
+    1.3542555469368927,
+    std::f64::consts::SQRT_2,
+    1.4768261459394993,
+    1.5422108254079407,
+    1.6104903319492543,
+    1.681792830507429,
+    1.7562521603732995,
+    1.8340080864093424,
+    1.9152065613971474,
+];
+
+/// The largest friction scale `1 / v_ε` (s/m) the kernel uses: a smoothing velocity below
+/// 1e-30 m/s is taken as 1e-30 m/s. The time-step check lets such a `v_ε` through only with a
+/// friction force `F_c` below `v_ε` times the largest stable damping slope, far below a
+/// nanonewton. The cap keeps `|v| / v_ε` below 1e33 for every velocity under the runaway
+/// limit (1e3 m/s), where the unclamped table reduction of [`Vx::tanh_scaled`] stays finite
+/// (its polynomial of a residual up to 1e18) and gives ±1.
+pub const MAX_FRICTION_SCALE: f64 = 1e30;
 
 impl Real for f64 {
     const ZERO: Self = 0.0;
@@ -100,6 +145,21 @@ impl Real for f64 {
         1.0,
         1.0,
     ];
+    // `1 + r + r² q(r)`, `q` of degree 4 fitted at Chebyshev nodes on |r| <= ln2/32
+    // (`docs/exp_poly.py`): 2.8e-17 relative
+    const EXP_TABLE: Option<ExpTable<Self>> = Some(ExpTable {
+        log2e_16: 16.0 * std::f64::consts::LOG2_E,
+        ln2_16: std::f64::consts::LN_2 / 16.0,
+        poly: &[
+            0.0013889034348599464,
+            0.008333449701253456,
+            0.04166666666496045,
+            0.1666666666530169,
+            0.5,
+            1.0,
+            1.0,
+        ],
+    });
     #[inline(always)]
     fn from_f64(x: f64) -> Self {
         x
@@ -158,6 +218,7 @@ impl Real for f32 {
         1.0,
         1.0,
     ];
+    const EXP_TABLE: Option<ExpTable<Self>> = None;
     #[inline(always)]
     fn from_f64(x: f64) -> Self {
         x as f32
@@ -264,6 +325,16 @@ pub trait Simd: Copy + Send + Sync + 'static {
     fn kbits(k: Self::K) -> u64;
     /// `a && b`.
     fn kand(a: Self::K, b: Self::K) -> Self::K;
+    /// Whether [`Simd::exp2_sixteenths`] is one table lookup here.
+    const TABLE16: bool = false;
+    /// `2^(k/16)` per lane for integer-valued `k` (`|k| < 2^51`), given `k` and `k_m`, the
+    /// sum `k + ROUND_MAGIC` that rounded it, whose low 4 bits are `j = k mod 16`:
+    /// `2^floor(k/16)` times [`EXP2_SIXTEENTHS`]`[j]`. Only where [`Simd::TABLE16`].
+    #[inline(always)]
+    fn exp2_sixteenths(k_m: Self::R, k: Self::R) -> Self::R {
+        let _ = (k_m, k);
+        unimplemented!("a 16-entry table lookup exists for AVX-512 f64 registers only")
+    }
     /// `max(|a|, |b|)`.
     #[inline(always)]
     fn absmax(a: Self::R, b: Self::R) -> Self::R {
@@ -362,46 +433,76 @@ impl<S: Simd> Vx<S> {
         Vx(S::select(k, a.0, b.0))
     }
 
-    /// `tanh(x s)` per lane, branch-free: `tanh y = sign(y) (1 - e) / (1 + e)`, `e = exp(-2|y|)`
-    /// with `|x|` clamped at `x_max` (`Real::TANH_CLAMP / s`, rounded, or 0 where `s = 0`),
-    /// beyond which `tanh` is ±1 to the lane type's precision; `exp z` is `2^k exp(r)`,
-    /// `k = round(z / ln 2)`, `r = z - k ln 2` (one fused multiply-add, or Cody-Waite's
-    /// two-part `ln 2` without fused multiply-adds), `exp r` by [`Real::EXP_POLY`] (f64:
-    /// degree 11, 1.7e-17 relative), `2^k` by exponent scaling. Absolute error below
-    /// 4e-16 in f64 (the tests' worst: 3.3e-16, 3 ulp near `tanh = 0.75`, from the roundings
-    /// of `1 - e`, `1 + e` and the quotient; a few 1e-8 in f32): the friction force
-    /// `F_c tanh(v / v_ε)` is within 1.6e-14 N of the scalar reference's libm `tanh` for
-    /// `F_c` = 40 N.
+    /// `tanh(x s)` per lane, branch-free: `tanh y = sign(y) (1 - e) / (1 + e)`, `e = exp(-2|y|)`;
+    /// beyond `x_max` (`Real::TANH_CLAMP / s`, rounded, or 0 where `s = 0`) `tanh` is ±1 to
+    /// the lane type's precision, and a chunk with every lane there skips the formula. The
+    /// plain reduction below clamps `|x|` at `x_max`; the table reduction needs no clamp (one
+    /// `min` fewer on the chain).
     ///
-    /// Scaling inside saves the chain a multiply: `k = round(-2 |x| s log2 e)` comes from `|x|`
-    /// by one multiply-add that rounds to an integer (adding and subtracting `1.5 · 2^p`, `p`
-    /// the mantissa bits), instead of a multiply, the clamp, a multiply and a rounding.
+    /// `exp z` is `2^k exp(r)`, `k = round(z / ln 2)`, `r = z - k ln 2` (one fused
+    /// multiply-add, or Cody-Waite's two-part `ln 2` without fused multiply-adds), `exp r` by
+    /// [`Real::EXP_POLY`] (f64: degree 11, 1.7e-17 relative), `2^k` by exponent scaling. On
+    /// registers with a 16-entry table lookup ([`Simd::TABLE16`], AVX-512 f64) it is
+    /// `2^(k/16) exp(r)` instead, `k = round(16 z / ln 2)`, `|r| <= ln2/32`, `exp r` by
+    /// [`ExpTable::poly`] (degree 6, 2.8e-17), and `2^(k/16)` ([`Simd::exp2_sixteenths`])
+    /// comes while the polynomial runs, so that `1 ∓ e` are one multiply-add each after it:
+    /// on the friction's chain, 8 cycles and 5 operations fewer than the plain reduction.
+    ///
+    /// Absolute error below 4e-16 in f64 (the tests' worst: 3.3e-16, 3 ulp near
+    /// `tanh = 0.75`, from the roundings of `1 - e`, `1 + e` and the quotient; a few 1e-8 in
+    /// f32): the friction force `F_c tanh(v / v_ε)` is within 1.6e-14 N of the scalar
+    /// reference's libm `tanh` for `F_c` = 40 N.
+    ///
+    /// Scaling inside saves the chain a multiply: `k` comes from `|x|` by one multiply-add
+    /// that rounds to an integer (adding and subtracting `1.5 · 2^p`, `p` the mantissa bits),
+    /// instead of a multiply, the clamp, a multiply and a rounding.
     #[inline(always)]
     pub fn tanh_scaled(self, s: Self, x_max: Self) -> Self {
         let e = S::E::ONE;
-        let a = self.abs().min(x_max);
+        let a = self.abs();
         if S::kbits(x_max.gt(a)) == 0 {
             // Every lane at the clamp, where the formula below gives ±1 to the last bit
             // (tested): skip it. Friction's tanh(v / v_ε) sits there most of the time.
             return Vx(S::copysign(Vx::<S>::splat(e).0, self.0));
         }
-        // -2 |x| s (the factor -2 is exact)
-        let y = a * (s * Vx::splat(-(e + e)));
         let magic = Vx::splat(S::E::ROUND_MAGIC);
-        let kf = a.mad(s * Vx::splat(-(e + e) * S::E::LOG2E), magic) - magic;
-        let r = if S::FMA {
-            // one fused multiply-add with `ln 2` rounded (2.3e-17 off in f64): `r` is off by
-            // `|k| 2.3e-17`, `tanh` by at most `2 e |k| 2.3e-17 < 3.3e-17` (`e < 2^(k+1/2)`)
-            kf.mad(Vx::splat(-(S::E::LN2_HI + S::E::LN2_LO)), y)
-        } else {
-            // Cody-Waite: `k LN2_HI` is exact, so is `y - k LN2_HI`
-            let r = kf.mad(Vx::splat(-S::E::LN2_HI), y);
-            kf.mad(Vx::splat(-S::E::LN2_LO), r)
-        };
-        let p = poly_estrin(S::E::EXP_POLY, r);
-        let ex = Vx::<S>(S::scale2(p.0, kf.0));
         let one = Vx::splat(e);
-        let th = (one - ex).div(one + ex);
+        // -2 |x| s (the factor -2 is exact)
+        let s2 = s * Vx::splat(-(e + e));
+        let th = match S::E::EXP_TABLE {
+            Some(t) if S::TABLE16 => {
+                // k = round(16 y / ln 2), e = 2^(k/16) exp(r): with `2^(k/16)` looked up while
+                // the polynomial runs, `1 ∓ e` are one multiply-add each after it. No clamp:
+                // past `x_max` the formula gives ±1 to the last bit, and `2^(k/16)` is 0
+                // wherever `k` is below the range (`vscalefpd`).
+                let y = a * s2;
+                let km = a.mad(s * Vx::splat(-(e + e) * t.log2e_16), magic);
+                let kf = km - magic;
+                let r = kf.mad(Vx::splat(-t.ln2_16), y);
+                let p2 = Vx::<S>(S::exp2_sixteenths(km.0, kf.0));
+                let p = poly_estrin(t.poly, r);
+                (-p).mad(p2, one).div(p.mad(p2, one))
+            }
+            _ => {
+                // the clamp keeps `2^k` normal (`scale2` adds to the exponent bits)
+                let a = a.min(x_max);
+                let y = a * s2;
+                let kf = a.mad(s * Vx::splat(-(e + e) * S::E::LOG2E), magic) - magic;
+                let r = if S::FMA {
+                    // one fused multiply-add with `ln 2` rounded (2.3e-17 off in f64): `r` is
+                    // off by `|k| 2.3e-17`, `tanh` by at most `2 e |k| 2.3e-17 < 3.3e-17`
+                    // (`e < 2^(k+1/2)`)
+                    kf.mad(Vx::splat(-(S::E::LN2_HI + S::E::LN2_LO)), y)
+                } else {
+                    // Cody-Waite: `k LN2_HI` is exact, so is `y - k LN2_HI`
+                    let r = kf.mad(Vx::splat(-S::E::LN2_HI), y);
+                    kf.mad(Vx::splat(-S::E::LN2_LO), r)
+                };
+                let p = poly_estrin(S::E::EXP_POLY, r);
+                let ex = Vx::<S>(S::scale2(p.0, kf.0));
+                (one - ex).div(one + ex)
+            }
+        };
         Vx(S::copysign(th.0, self.0))
     }
 }
@@ -665,6 +766,8 @@ impl<S: Simd> Simd for X2<S> {
         (S::kand(a.0, b.0), S::kand(a.1, b.1))
     }
     pair!(absmax(a, b));
+    const TABLE16: bool = S::TABLE16;
+    pair!(exp2_sixteenths(k_m, k));
     #[inline(always)]
     unsafe fn load_f32_ptr(p: *const f32) -> Self::R {
         (S::load_f32_ptr(p), S::load_f32_ptr(p.add(S::W)))
@@ -827,6 +930,21 @@ mod x86 {
         #[inline(always)]
         unsafe fn load_f32_ptr(p: *const f32) -> __m512d {
             _mm512_cvtps_pd(_mm256_loadu_ps(p))
+        }
+        const TABLE16: bool = true;
+        #[inline(always)]
+        fn exp2_sixteenths(k_m: __m512d, k: __m512d) -> __m512d {
+            unsafe {
+                // vpermt2pd: index bits 2..0 pick the element, bit 3 the half of the table
+                let t = super::EXP2_SIXTEENTHS.as_ptr();
+                let f = _mm512_permutex2var_pd(
+                    _mm512_loadu_pd(t),
+                    _mm512_castpd_si512(k_m),
+                    _mm512_loadu_pd(t.add(8)),
+                );
+                // vscalefpd multiplies by 2^floor(k/16) (k/16 is exact)
+                _mm512_scalef_pd(f, _mm512_mul_pd(k, _mm512_set1_pd(1.0 / 16.0)))
+            }
         }
     }
 
@@ -1179,6 +1297,62 @@ mod tests {
             }
         }
         worst
+    }
+
+    /// Worst error of [`Vx::tanh_scaled`] on registers that mix lanes inside and past the clamp
+    /// (so that the chunk does not skip the formula), up to the largest friction scale and the
+    /// runaway velocity: past `x_max` a lane must give ±1 exactly (else the error is 1).
+    fn tanh_past_clamp_error<S: Simd<E = f64>>() -> f64 {
+        let mut worst: f64 = 0.0;
+        for s in [200.0, 2.7e3, super::MAX_FRICTION_SCALE] {
+            let x_max = f64::TANH_CLAMP / s;
+            let inside = [0.3 / s, -7.0 / s, 19.9 / s, 1e-3 / s];
+            let past = [20.0 / s, -20.5 / s, 40.0 / s, 1.0, -1e3, 1e3, 1e-3, -1e-12];
+            for k in 0..16 / S::W {
+                let mut buf = [0.0f64; 16];
+                for (i, b) in buf.iter_mut().enumerate() {
+                    // one inside lane per register, the rest past the clamp
+                    *b = if i % S::W == k % S::W {
+                        inside[i % 4]
+                    } else {
+                        past[(i + k) % 8]
+                    };
+                }
+                let mut out = [0.0f64; 16];
+                for u in 0..16 / S::W {
+                    Vx::<S>::load(&buf, u)
+                        .tanh_scaled(Vx::splat(s), Vx::splat(x_max))
+                        .store(&mut out, u);
+                }
+                for i in 0..16 {
+                    if buf[i].abs() >= x_max {
+                        if out[i] != buf[i].signum() {
+                            return 1.0;
+                        }
+                    } else {
+                        worst = worst.max((out[i] - (buf[i] * s).tanh()).abs());
+                    }
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn exp2_sixteenths_are_the_rounded_powers() {
+        // libm's exp2 is within an ulp; the entries are rounded to nearest from 50 digits
+        for (j, &t) in super::EXP2_SIXTEENTHS.iter().enumerate() {
+            let libm = (j as f64 / 16.0).exp2();
+            assert!(
+                (t - libm).abs() <= f64::EPSILON * libm,
+                "2^({j}/16): {t} {libm}"
+            );
+        }
+    }
+
+    #[test]
+    fn tanh_scaled_is_one_past_the_clamp() {
+        assert_f64_isas!(tanh_past_clamp_error, 4e-16);
     }
 
     #[test]

@@ -18,7 +18,7 @@
 //! Missing parts are neutral values, not branches: a missing bump stop has gap `+∞` (so its
 //! `max(x - gap, 0)` is exactly 0), a bonded tire clamps at `-∞` instead of `-W`.
 
-use super::lanes::Real;
+use super::lanes::{Real, MAX_FRICTION_SCALE};
 use crate::model::{DamperCurve, SpringCurve, System};
 
 /// Which kernel a variant needs. P0 is the simple model (linear spring without stops,
@@ -252,7 +252,8 @@ pub struct Params<E, const N: usize> {
     pub damper: LaneHinges<E, N>,
     /// Friction force `F_c` (N).
     pub friction_force: [E; N],
-    /// `1/v_ε` of the friction smoothing (s/m).
+    /// `1/v_ε` of the friction smoothing (s/m), `v_ε` at least `1 / MAX_FRICTION_SCALE`
+    /// ([`smoothing_velocity`]).
     pub inv_smoothing_velocity: [E; N],
     /// `|v|` beyond which the friction's `tanh(v / v_ε)` is ±1 in the lane type:
     /// `Real::TANH_CLAMP v_ε` (m/s; 0 without friction).
@@ -409,13 +410,13 @@ impl<E: Real, const N: usize> Params<E, N> {
             inv_smoothing_velocity: arr(&|s| {
                 s.damper
                     .friction
-                    .map(|f| 1.0 / f.smoothing_velocity)
+                    .map(|f| 1.0 / smoothing_velocity(f.smoothing_velocity))
                     .unwrap_or(0.0)
             }),
             friction_saturation: arr(&|s| {
                 s.damper
                     .friction
-                    .map(|f| E::TANH_CLAMP.to_f64() * f.smoothing_velocity)
+                    .map(|f| E::TANH_CLAMP.to_f64() * smoothing_velocity(f.smoothing_velocity))
                     .unwrap_or(0.0)
             }),
             s_rate: arr(&|s| match s.spring.curve {
@@ -497,6 +498,13 @@ impl<E: Real, const N: usize> Params<E, N> {
         }
         p
     }
+}
+
+/// The friction's smoothing velocity `v_ε` (m/s) as the kernel takes it: at least
+/// `1 / MAX_FRICTION_SCALE` (1e-30 m/s), so that `|v| / v_ε` stays in the reach of the
+/// kernel's `tanh` for every velocity below the runaway limit.
+pub fn smoothing_velocity(v_eps: f64) -> f64 {
+    v_eps.max(1.0 / MAX_FRICTION_SCALE)
 }
 
 #[cfg(test)]
