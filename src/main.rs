@@ -3,7 +3,7 @@
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use frfsweep::run::{self, RunOptions};
-use frfsweep::sweep::{timestep, SweepFile};
+use frfsweep::sweep::SweepFile;
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -279,8 +279,8 @@ fn real_main() -> Result<()> {
             let plans = run::plans(&f)?;
             let steps: u64 = plans.iter().map(|p| p.steps).sum();
             let p0 = &plans[0];
-            let eq = p0.car.system()?.equilibrium;
-            let st = timestep::stiffest(p0);
+            let eq = p0.solved.system.equilibrium;
+            let st = p0.solved.stiffest;
             println!("{}: ok", f.source.name);
             println!("  variants        {} (grid {:?})", f.len(), f.shape());
             for a in &f.axes {

@@ -1,6 +1,7 @@
 //! From a parsed sweep file to the physics and the run plan of one variant, checking every value
 //! on the way: each error names its field and, where the file has it, its line.
 
+use super::cars::{CarCache, Solved};
 use super::spec::*;
 use super::Source;
 use crate::engine::{Job, Precision};
@@ -14,12 +15,16 @@ use crate::model::{
 };
 use crate::observe::ObserverConfig;
 use crate::spectral::{Detrend, Symmetry, WelchOptions, WindowKind};
+use std::sync::Arc;
 
 /// Everything needed to run one variant, before it becomes a [`Job`].
 #[derive(Debug, Clone)]
 pub struct Plan {
     /// The car as specified.
     pub car: QuarterCar,
+    /// The car about static equilibrium and its stiffest linearisation (shared by the
+    /// variants with the same car).
+    pub solved: Arc<Solved>,
     /// Road input.
     pub excitation: Excitation,
     /// Time step (s).
@@ -57,10 +62,10 @@ impl Plan {
         self.steps as f64 * self.dt
     }
 
-    /// The job for the engine (solves static equilibrium).
+    /// The job for the engine.
     pub fn job(&self, record: bool) -> Result<Job> {
         Ok(Job {
-            system: self.car.system()?,
+            system: self.solved.system.clone(),
             excitation: self.excitation.clone(),
             dt: self.dt,
             steps: self.steps,
@@ -126,7 +131,7 @@ impl Checker<'_> {
 }
 
 /// Builds the plan of a spec (one variant: axes already applied).
-pub fn plan(spec: &SweepSpec, src: &Source) -> Result<Plan> {
+pub fn plan(spec: &SweepSpec, src: &Source, cars: &CarCache) -> Result<Plan> {
     let c = Checker { src };
     let v = &spec.vehicle;
     let sprung_mass = c.positive("vehicle.sprung_mass", v.sprung_mass)?;
@@ -144,7 +149,9 @@ pub fn plan(spec: &SweepSpec, src: &Source) -> Result<Plan> {
             lift_off: spec.tire.lift_off,
         },
     };
-    car.system().map_err(|e| c.err("spring", e.to_string()))?;
+    let solved = cars
+        .solve(&car)
+        .map_err(|e| c.err("spring", e.to_string()))?;
 
     let integ = &spec.integration;
     let dt = c.positive("integration.dt", integ.dt)?;
@@ -229,6 +236,7 @@ pub fn plan(spec: &SweepSpec, src: &Source) -> Result<Plan> {
     };
     Ok(Plan {
         car,
+        solved,
         excitation,
         dt,
         steps,

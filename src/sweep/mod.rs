@@ -1,11 +1,13 @@
 //! Sweep files: parsing, checking, axes and the variants they expand to.
 //!
-//! A variant is the base file with each axis parameter set to one of its values; the file is
-//! re-read through the same typed, validated path for every variant, so any numeric key of the
-//! file (dotted, e.g. `damper.c_low`, `excitation.amplitude`) can be an axis.
+//! A variant is the base file with each axis parameter set to one of its values; the sections
+//! the axes touch are re-read through the same typed, validated path for every variant, so any
+//! numeric key of the file (dotted, e.g. `damper.c_low`, `excitation.amplitude`) can be an axis.
+//! Each distinct car is solved (static equilibrium, time-step check) once ([`cars`]).
 
 pub mod axis;
 pub mod build;
+pub mod cars;
 pub mod locate;
 pub mod spec;
 pub mod timestep;
@@ -52,6 +54,8 @@ pub struct SweepFile {
     pub spec: SweepSpec,
     /// Resolved axes.
     pub axes: Vec<Axis>,
+    /// The variants' cars, solved once each.
+    pub cars: cars::CarCache,
 }
 
 impl SweepFile {
@@ -84,6 +88,7 @@ impl SweepFile {
             table,
             spec,
             axes,
+            cars: Default::default(),
         };
         for (i, a) in file.axes.iter().enumerate() {
             file.check_axis_parameter(i, a)?;
@@ -169,6 +174,29 @@ impl SweepFile {
         if self.axes.is_empty() {
             return Ok(self.spec.clone());
         }
+        let bad = |e: toml::de::Error| Error::Other(format!("variant {index}: {}", e.message()));
+        // Only the sections the axes touch are read again, into a copy of the base spec.
+        let mut sections = toml::Table::new();
+        for a in &self.axes {
+            let key = a.parameter.split(['.', '[']).next().unwrap_or_default();
+            if let (false, Some(v)) = (sections.contains_key(key), self.table.get(key)) {
+                sections.insert(key.to_string(), v.clone());
+            }
+        }
+        for (a, v) in self.axes.iter().zip(self.parameters(index)) {
+            set_dotted(&mut sections, &a.parameter, v).map_err(Error::Other)?;
+        }
+        let mut spec = self.spec.clone();
+        for (key, v) in sections {
+            if !spec.replace_section(&key, v).map_err(bad)? {
+                return self.variant_spec_whole(index);
+            }
+        }
+        Ok(spec)
+    }
+
+    /// [`SweepFile::variant_spec`] through the whole file: an axis outside every section.
+    fn variant_spec_whole(&self, index: usize) -> Result<SweepSpec> {
         let mut t = self.table.clone();
         for (a, v) in self.axes.iter().zip(self.parameters(index)) {
             set_dotted(&mut t, &a.parameter, v).map_err(Error::Other)?;
@@ -181,8 +209,9 @@ impl SweepFile {
     /// The checked run plan of variant `index`, time step included.
     pub fn plan(&self, index: usize) -> Result<Plan> {
         let spec = self.variant_spec(index)?;
-        let plan = build::plan(&spec, &self.source).map_err(|e| self.in_variant(index, e))?;
-        let st = timestep::stiffest(&plan);
+        let plan =
+            build::plan(&spec, &self.source, &self.cars).map_err(|e| self.in_variant(index, e))?;
+        let st = plan.solved.stiffest;
         if plan.dt > st.dt_limit {
             return Err(Error::UnstableTimeStep {
                 file: self.source.name.clone(),
@@ -283,4 +312,71 @@ pub fn set_dotted(t: &mut toml::Table, path: &str, v: f64) -> std::result::Resul
     };
     cur.insert(last.to_string(), new);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Arc;
+
+    /// The nonlinear bench map on a small grid with extra axes (`extra`: TOML of `[[axis]]`
+    /// tables), the amplitude and frequency axes first.
+    fn small_map(extra: &str) -> SweepFile {
+        let text = std::fs::read_to_string("sweeps/bench-nonlinear-map.toml")
+            .unwrap()
+            .replace("steps = 32 }", "steps = 2 }")
+            .replace("steps = 128 }", "steps = 3 }")
+            .replace("[outputs]", &format!("{extra}\n[outputs]"));
+        SweepFile::parse("small", &text).unwrap()
+    }
+
+    #[test]
+    fn sections_read_again_give_the_whole_file_spec() {
+        let f = small_map(
+            "[[axis]]\nparameter = \"vehicle.sprung_mass\"\nvalues = [280.0, 320.0]\n\n\
+             [[axis]]\nparameter = \"spring.bump_stop.gap\"\nvalues = [0.15, 0.17]\n\n\
+             [[axis]]\nparameter = \"damper.friction.force\"\nvalues = [20.0, 60.0]\n\n\
+             [[axis]]\nparameter = \"tire.stiffness\"\nvalues = [180000.0, 220000.0]\n\n\
+             [[axis]]\nparameter = \"integration.output_rate\"\nvalues = [1000.0, 2000.0]\n",
+        );
+        assert_eq!(f.len(), 2 * 3 * 32);
+        for i in 0..f.len() {
+            let spec = f.variant_spec(i).unwrap();
+            assert_eq!(spec, f.variant_spec_whole(i).unwrap(), "variant {i}");
+        }
+        // and they carry the axis values
+        let p = f.parameters(f.len() - 1);
+        let spec = f.variant_spec(f.len() - 1).unwrap();
+        assert_eq!(spec.excitation.frequency, Some(p[1]));
+        assert_eq!(spec.vehicle.sprung_mass, p[2]);
+        assert_eq!(spec.tire.stiffness, p[5]);
+        assert_eq!(spec.integration.output_rate, Some(p[6]));
+    }
+
+    #[test]
+    fn each_distinct_car_is_solved_once() {
+        // a map over the excitation: one car for all six variants
+        let f = small_map("");
+        let plans: Vec<Plan> = (0..f.len()).map(|i| f.plan(i).unwrap()).collect();
+        assert_eq!(f.cars.len(), 1);
+        assert!(plans
+            .iter()
+            .all(|p| Arc::ptr_eq(&p.solved, &plans[0].solved)));
+        // a sweep over the sprung mass: one solution per mass, each the car's own
+        let f = small_map(
+            "[[axis]]\nparameter = \"vehicle.sprung_mass\"\nvalues = [250.0, 300.0, 350.0]\n",
+        );
+        let plans: Vec<Plan> = (0..f.len()).map(|i| f.plan(i).unwrap()).collect();
+        assert_eq!(f.cars.len(), 3);
+        for p in &plans {
+            assert_eq!(p.solved.system, p.car.system().unwrap());
+            let lin = timestep::stiffest(&p.car, &p.car.system().unwrap());
+            assert_eq!(p.solved.stiffest, lin);
+        }
+        let masses: Vec<f64> = plans
+            .iter()
+            .map(|p| p.solved.system.inv_sprung_mass)
+            .collect();
+        assert!(masses[0] != masses[masses.len() - 1]);
+    }
 }

@@ -39,6 +39,30 @@ pub struct SweepSpec {
     pub spectral: Option<SpectralSpec>,
 }
 
+impl SweepSpec {
+    /// Replaces the top-level section `key` (`[excitation]`, `[damper]`, …) by `value`,
+    /// deserialized as that section alone: what deserializing the whole file with this section
+    /// gives, without reading the rest again. `Ok(false)` for a key that is not a section.
+    pub fn replace_section(
+        &mut self,
+        key: &str,
+        value: toml::Value,
+    ) -> Result<bool, toml::de::Error> {
+        match key {
+            "vehicle" => self.vehicle = value.try_into()?,
+            "spring" => self.spring = value.try_into()?,
+            "damper" => self.damper = value.try_into()?,
+            "tire" => self.tire = value.try_into()?,
+            "excitation" => self.excitation = value.try_into()?,
+            "integration" => self.integration = value.try_into()?,
+            "outputs" => self.outputs = value.try_into()?,
+            "spectral" => self.spectral = Some(value.try_into()?),
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+}
+
 /// `[spectral]`: Welch cross-spectra as `scipy.signal.csd` / MATLAB `tfestimate` compute them,
 /// at the output rate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

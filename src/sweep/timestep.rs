@@ -1,8 +1,8 @@
 //! Is the time step stable? The quarter car is linearised at its stiffest (every stop engaged,
 //! the steepest damper slope) and RK4's stability bound is checked on the largest eigenvalue.
 
-use super::build::Plan;
 use crate::analytic::{modes::max_eigen_magnitude, LinearQuarterCar};
+use crate::model::{QuarterCar, System};
 
 /// RK4 is stable for `|λ| dt` below about 2.61 whatever the damping ratio of the mode (the
 /// boundary is 2.83 on the imaginary axis, 2.79 on the negative real axis and dips to 2.62 near
@@ -25,15 +25,12 @@ pub struct Stiffest {
     pub damper_slope: f64,
 }
 
-/// Computes the stiffest linearisation of a plan: spring stiffness over compressions from 0.3 m
-/// below to 0.3 m above static (covering every stop a car reaches), the damper's steepest slope
-/// (friction's `F_c / v_ε` included), and the first-order lags (hysteresis, valve response).
-pub fn stiffest(plan: &Plan) -> Stiffest {
-    let car = &plan.car;
-    let x0 = car
-        .system()
-        .map(|s| s.equilibrium.spring_compression)
-        .unwrap_or(0.0);
+/// Computes the stiffest linearisation of a car (about its static equilibrium `system`): spring
+/// stiffness over compressions from 0.3 m below to 0.3 m above static (covering every stop a car
+/// reaches), the damper's steepest slope (friction's `F_c / v_ε` included), and the first-order
+/// lags (hysteresis, valve response).
+pub fn stiffest(car: &QuarterCar, system: &System<f64>) -> Stiffest {
+    let x0 = system.equilibrium.spring_compression;
     let k = car.spring.max_stiffness(x0 - 0.3, x0 + 0.3);
     let c = car.damper.max_slope();
     let lin = LinearQuarterCar {
