@@ -75,17 +75,16 @@ pub trait Real:
     fn widen<D: Simd<E = f64>, const N: usize>(a: &[Self; N], u: usize) -> Vx<D>;
 }
 
-/// `exp y = 2^(k/16) exp r`, `k = round(16 y / ln 2)`, `r = y - k ln2/16`, `|r| <= ln2/32`:
-/// the reduction of [`Vx::tanh_scaled`] where the register looks up `2^(j/16)` in a table
-/// of 16 ([`Simd::exp2_sixteenths`]). The polynomial is 5 coefficients shorter than
-/// [`Real::EXP_POLY`], two multiply-add levels less deep, for the same accuracy.
+/// `exp y = 2^(t/16) = 2^(k/16) 2^(u/16)`, `t = 16 y log2 e`, `k = round(t)`, `u = t - k`,
+/// `|u| <= 1/2`: the reduction of [`Vx::tanh_scaled`] where the register looks up `2^(j/16)` in
+/// a table of 16 ([`Simd::exp2_sixteenths`]). `u` is one fused multiply-add from `|x|`, and the
+/// polynomial is 5 coefficients shorter than [`Real::EXP_POLY`], one multiply-add level less
+/// deep, for the same accuracy.
 #[derive(Clone, Copy, Debug)]
 pub struct ExpTable<E: 'static> {
     /// `16 log2 e`.
     pub log2e_16: E,
-    /// `ln 2 / 16`, rounded.
-    pub ln2_16: E,
-    /// `exp r` on `|r| <= ln2/32`, from the highest degree down to `1, 1`.
+    /// `2^(u/16)` on `|u| <= 1/2`, from the highest degree down to the constant 1.
     pub poly: &'static [E],
 }
 
@@ -145,18 +144,16 @@ impl Real for f64 {
         1.0,
         1.0,
     ];
-    // `1 + r + r² q(r)`, `q` of degree 4 fitted at Chebyshev nodes on |r| <= ln2/32
-    // (`docs/exp_poly.py`): 2.8e-17 relative
+    // degree 6, fitted at Chebyshev nodes on |u| <= 1/2 (`docs/exp_poly.py`): 7.8e-18 relative
     const EXP_TABLE: Option<ExpTable<Self>> = Some(ExpTable {
         log2e_16: 16.0 * std::f64::consts::LOG2_E,
-        ln2_16: std::f64::consts::LN_2 / 16.0,
         poly: &[
-            0.0013889034348599464,
-            0.008333449701253456,
-            0.04166666666496045,
-            0.1666666666530169,
-            0.5,
-            1.0,
+            9.181354192172116e-12,
+            1.2716120543851127e-09,
+            1.4676100321236697e-07,
+            1.3550807776390032e-05,
+            0.0009383847928089877,
+            0.04332169878499668,
             1.0,
         ],
     });
@@ -443,10 +440,11 @@ impl<S: Simd> Vx<S> {
     /// multiply-add, or Cody-Waite's two-part `ln 2` without fused multiply-adds), `exp r` by
     /// [`Real::EXP_POLY`] (f64: degree 11, 1.7e-17 relative), `2^k` by exponent scaling. On
     /// registers with a 16-entry table lookup ([`Simd::TABLE16`], AVX-512 f64) it is
-    /// `2^(k/16) exp(r)` instead, `k = round(16 z / ln 2)`, `|r| <= ln2/32`, `exp r` by
-    /// [`ExpTable::poly`] (degree 6, 2.8e-17), and `2^(k/16)` ([`Simd::exp2_sixteenths`])
-    /// comes while the polynomial runs, so that `1 ∓ e` are one multiply-add each after it:
-    /// on the friction's chain, 8 cycles and 5 operations fewer than the plain reduction.
+    /// `2^(k/16) 2^(u/16)` instead, `k = round(16 z log2 e)`, `u = 16 z log2 e - k` in one
+    /// fused multiply-add, `2^(u/16)` by [`ExpTable::poly`] (degree 6, 7.8e-18), and `2^(k/16)`
+    /// ([`Simd::exp2_sixteenths`]) comes while the polynomial runs, so that `1 ∓ e` are one
+    /// multiply-add each after it: on the friction's chain, 8 cycles and 6 operations fewer
+    /// than the plain reduction.
     ///
     /// Absolute error below 4e-16 in f64 (the tests' worst: 3.3e-16, 3 ulp near
     /// `tanh = 0.75`, from the roundings of `1 - e`, `1 + e` and the quotient; a few 1e-8 in
@@ -467,25 +465,26 @@ impl<S: Simd> Vx<S> {
         }
         let magic = Vx::splat(S::E::ROUND_MAGIC);
         let one = Vx::splat(e);
-        // -2 |x| s (the factor -2 is exact)
-        let s2 = s * Vx::splat(-(e + e));
         let th = match S::E::EXP_TABLE {
-            Some(t) if S::TABLE16 => {
-                // k = round(16 y / ln 2), e = 2^(k/16) exp(r): with `2^(k/16)` looked up while
-                // the polynomial runs, `1 ∓ e` are one multiply-add each after it. No clamp:
-                // past `x_max` the formula gives ±1 to the last bit, and `2^(k/16)` is 0
-                // wherever `k` is below the range (`vscalefpd`).
-                let y = a * s2;
-                let km = a.mad(s * Vx::splat(-(e + e) * t.log2e_16), magic);
+            Some(t) if S::TABLE16 && S::FMA => {
+                // t = -32 |x| s log2 e, k = round(t), e = 2^(k/16) 2^(u/16), u = t - k exactly
+                // (one fused multiply-add): with `2^(k/16)` looked up while the polynomial
+                // runs, `1 ∓ e` are one multiply-add each after it. No clamp: past `x_max` the
+                // formula gives ±1 to the last bit, and `2^(k/16)` is 0 wherever `k` is below
+                // the range (`vscalefpd`).
+                let st = s * Vx::splat(-(e + e) * t.log2e_16);
+                let km = a.mad(st, magic);
                 let kf = km - magic;
-                let r = kf.mad(Vx::splat(-t.ln2_16), y);
+                let u = a.mad(st, -kf);
                 let p2 = Vx::<S>(S::exp2_sixteenths(km.0, kf.0));
-                let p = poly_estrin(t.poly, r);
+                let p = poly_estrin(t.poly, u);
                 (-p).mad(p2, one).div(p.mad(p2, one))
             }
             _ => {
                 // the clamp keeps `2^k` normal (`scale2` adds to the exponent bits)
                 let a = a.min(x_max);
+                // -2 |x| s (the factor -2 is exact)
+                let s2 = s * Vx::splat(-(e + e));
                 let y = a * s2;
                 let kf = a.mad(s * Vx::splat(-(e + e) * S::E::LOG2E), magic) - magic;
                 let r = if S::FMA {
