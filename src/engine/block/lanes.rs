@@ -120,8 +120,9 @@ impl Real for f64 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
     const INFINITY: Self = f64::INFINITY;
-    // tanh(20) = 1 - 8.5e-18: 1 to f64 precision
-    const TANH_CLAMP: Self = 20.0;
+    // tanh(19.1) = 1 - 5.1e-17, below half an ulp under 1 (5.55e-17): 1 to f64 precision, as
+    // from 19.07 on; the lower the clamp, the more chunks skip the formula
+    const TANH_CLAMP: Self = 19.1;
     const LOG2E: Self = std::f64::consts::LOG2_E;
     // fdlibm's split of ln 2 (the high part has 32 trailing zero bits)
     const LN2_HI: Self = 6.931_471_803_691_238e-1;
