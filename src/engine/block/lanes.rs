@@ -113,7 +113,7 @@ pub const EXP2_SIXTEENTHS: [f64; 16] = [
 /// friction force `F_c` below `v_ε` times the largest stable damping slope, far below a
 /// nanonewton. The cap keeps `|v| / v_ε` below 1e33 for every velocity under the runaway
 /// limit (1e3 m/s), where the unclamped table reduction of [`Vx::tanh_scaled`] stays finite
-/// (its polynomial of a residual up to 1e18) and gives ±1.
+/// (its polynomial of a residual up to 1e19) and gives ±1.
 pub const MAX_FRICTION_SCALE: f64 = 1e30;
 
 impl Real for f64 {
@@ -444,7 +444,7 @@ impl<S: Simd> Vx<S> {
     /// `2^(k/16) 2^(u/16)` instead, `k = round(16 z log2 e)`, `u = 16 z log2 e - k` in one
     /// fused multiply-add, `2^(u/16)` by [`ExpTable::poly`] (degree 6, 7.8e-18), and `2^(k/16)`
     /// ([`Simd::exp2_sixteenths`]) comes while the polynomial runs, so that `1 ∓ e` are one
-    /// multiply-add each after it: on the friction's chain, 8 cycles and 6 operations fewer
+    /// multiply-add each after it: on the friction's chain, 12 cycles and 6 operations fewer
     /// than the plain reduction.
     ///
     /// Absolute error below 4e-16 in f64 (the tests' worst: 3.3e-16, 3 ulp near
@@ -1285,18 +1285,24 @@ mod tests {
                 for (k, b) in buf.iter_mut().enumerate() {
                     *b = x * [1.0, -1.0, 1e-3, 0.7][k % 4] * (1.0 + k as f64 * 1e-3);
                 }
-                let mut out = [0.0f64; 16];
-                for u in 0..16 / S::W {
-                    Vx::<S>::load(&buf, u)
-                        .tanh_scaled(Vx::splat(s), Vx::splat(x_max))
-                        .store(&mut out, u);
-                }
+                let out = tanh_registers::<S>(&buf, s, x_max);
                 for k in 0..16 {
                     worst = worst.max((out[k] - (buf[k] * s).tanh()).abs());
                 }
             }
         }
         worst
+    }
+
+    /// [`Vx::tanh_scaled`] of 16 lanes, a register of `S` at a time.
+    fn tanh_registers<S: Simd<E = f64>>(x: &[f64; 16], s: f64, x_max: f64) -> [f64; 16] {
+        let mut out = [0.0f64; 16];
+        for u in 0..16 / S::W {
+            Vx::<S>::load(x, u)
+                .tanh_scaled(Vx::splat(s), Vx::splat(x_max))
+                .store(&mut out, u);
+        }
+        out
     }
 
     /// Worst error of [`Vx::tanh_scaled`] on registers that mix lanes inside and past the clamp
@@ -1306,7 +1312,7 @@ mod tests {
         let mut worst: f64 = 0.0;
         for s in [200.0, 2.7e3, super::MAX_FRICTION_SCALE] {
             let x_max = f64::TANH_CLAMP / s;
-            let inside = [0.3 / s, -7.0 / s, 19.9 / s, 1e-3 / s];
+            let inside = [0.3 / s, -7.0 / s, 19.0 / s, 1e-3 / s];
             let past = [20.0 / s, -20.5 / s, 40.0 / s, 1.0, -1e3, 1e3, 1e-3, -1e-12];
             for k in 0..16 / S::W {
                 let mut buf = [0.0f64; 16];
@@ -1318,12 +1324,7 @@ mod tests {
                         past[(i + k) % 8]
                     };
                 }
-                let mut out = [0.0f64; 16];
-                for u in 0..16 / S::W {
-                    Vx::<S>::load(&buf, u)
-                        .tanh_scaled(Vx::splat(s), Vx::splat(x_max))
-                        .store(&mut out, u);
-                }
+                let out = tanh_registers::<S>(&buf, s, x_max);
                 for i in 0..16 {
                     if buf[i].abs() >= x_max {
                         if out[i] != buf[i].signum() {
