@@ -245,7 +245,8 @@ fn full_nonlinear_model_agrees_with_the_scalar_engine() {
 #[test]
 fn damper_table_of_distinct_slopes_agrees_with_the_scalar_engine() {
     // the bench damper's points lie on two lines per side (3 hinges); here every one of its 12
-    // points changes the slope, so the kernel sums 11 hinges in its loop
+    // points changes the slope: 11 hinges, which AVX-512 f64 blocks evaluate as 12 segments by
+    // a binary search of table look-ups, the other instruction sets as a hinge sum
     let car = nonlinear("")
         .replace(
             "force = [115.0, 230.0, 460.0, 578.0, 814.0, 1404.0]",

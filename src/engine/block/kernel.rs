@@ -33,7 +33,7 @@
 
 use super::lanes::{Real, Simd, Vx};
 use super::observe::LaneObservers;
-use super::params::{LaneHinges, Params};
+use super::params::{LaneHinges, Params, Segments};
 use super::road::{RoadGen, StepRoad};
 use crate::engine::cpu::{within_runaway_limits, RUNAWAY_DISPLACEMENT, RUNAWAY_VELOCITY};
 
@@ -128,6 +128,35 @@ pub fn hinge_sum<S: Simd, const N: usize>(h: &LaneHinges<S::E, N>, u: usize, x: 
     a + b
 }
 
+/// [`hinge_sum`] by the curve's segments ([`Segments`]: a binary search of four table
+/// look-ups, then one multiply-add), where the register has 16-entry look-ups.
+#[inline(always)]
+pub fn segment_sum<S: Simd>(t: &Segments<S::E>, x: Vx<S>) -> Vx<S> {
+    // the index as `i + 1.5 · 2^52`, whose low bits the look-ups read
+    let magic = Vx::<S>::splat(S::E::ROUND_MAGIC);
+    let mut i: Vx<S> = Vx(S::add_where(
+        x.gt(Vx::splat(t.b7)),
+        magic.0,
+        S::splat(S::E::from_f64(8.0)),
+    ));
+    for (b, s) in [(&t.b3, 4.0), (&t.b1, 2.0), (&t.b0, 1.0)] {
+        let k = x.gt(Vx(S::lookup16(b, i.0)));
+        i = Vx(S::add_where(k, i.0, S::splat(S::E::from_f64(s))));
+    }
+    let slope: Vx<S> = Vx(S::lookup16(&t.slope, i.0));
+    slope.mad(x, Vx(S::lookup16(&t.intercept, i.0)))
+}
+
+/// The damper's static force (N) at relative velocity `v` (m/s): by segments where the block
+/// has them and the register looks them up, else the hinge sum.
+#[inline(always)]
+pub fn damper_static<S: Simd, const N: usize>(p: &Params<S::E, N>, u: usize, v: Vx<S>) -> Vx<S> {
+    match &p.damper.segments {
+        Some(t) if S::TABLE16 => segment_sum::<S>(t, v),
+        _ => hinge_sum::<S, N>(&p.damper, u, v),
+    }
+}
+
 /// Spring force change from static (N) at deflection `x` (m), general profile, before the
 /// offset that makes it zero at `x = 0`.
 #[inline(always)]
@@ -191,7 +220,7 @@ pub fn forces<
         let fv = if HY {
             s.fh
         } else {
-            hinge_sum::<S, N>(&p.damper, u, vc)
+            damper_static::<S, N>(p, u, vc)
         };
         let fd = if FR {
             lanes!(p.friction_force, u).mad(friction_tanh::<S, N>(p, u, vc), fv)
@@ -434,7 +463,7 @@ fn acc_general<S: Simd, const N: usize, const HY: bool, const FR: bool>(
     rr: Vx<S>,
 ) -> Stage<S> {
     let fs = spring_raw::<S, N>(p, u, x) - lanes!(p.spring_offset, u);
-    let fstatic = hinge_sum::<S, N>(&p.damper, u, w);
+    let fstatic = damper_static::<S, N>(p, u, w);
     let fv = if HY { fh } else { fstatic };
     let fsv = fs + fv;
     let th = if FR {

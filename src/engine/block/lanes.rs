@@ -323,8 +323,20 @@ pub trait Simd: Copy + Send + Sync + 'static {
     fn kbits(k: Self::K) -> u64;
     /// `a && b`.
     fn kand(a: Self::K, b: Self::K) -> Self::K;
-    /// Whether [`Simd::exp2_sixteenths`] is one table lookup here.
+    /// Whether [`Simd::exp2_sixteenths`] and [`Simd::lookup16`] are one table look-up here.
     const TABLE16: bool = false;
+    /// `t[j]` per lane, `j` the low 4 bits of the lane (an integer-valued `j + ROUND_MAGIC`
+    /// has them). Only where [`Simd::TABLE16`].
+    #[inline(always)]
+    fn lookup16(t: &[Self::E; 16], j_m: Self::R) -> Self::R {
+        let _ = (t, j_m);
+        unimplemented!("a 16-entry table lookup exists for AVX-512 f64 registers only")
+    }
+    /// `k ? a + b : a`.
+    #[inline(always)]
+    fn add_where(k: Self::K, a: Self::R, b: Self::R) -> Self::R {
+        Self::select(k, Self::add(a, b), a)
+    }
     /// `2^(k/16)` per lane for integer-valued `k` (`|k| < 2^51`), given `k` and `k_m`, the
     /// sum `k + ROUND_MAGIC` that rounded it, whose low 4 bits are `j = k mod 16`:
     /// `2^floor(k/16)` times [`EXP2_SIXTEENTHS`]`[j]`. Only where [`Simd::TABLE16`].
@@ -769,6 +781,14 @@ impl<S: Simd> Simd for X2<S> {
     const TABLE16: bool = S::TABLE16;
     pair!(exp2_sixteenths(k_m, k));
     #[inline(always)]
+    fn lookup16(t: &[S::E; 16], j_m: Self::R) -> Self::R {
+        (S::lookup16(t, j_m.0), S::lookup16(t, j_m.1))
+    }
+    #[inline(always)]
+    fn add_where(k: Self::K, a: Self::R, b: Self::R) -> Self::R {
+        (S::add_where(k.0, a.0, b.0), S::add_where(k.1, a.1, b.1))
+    }
+    #[inline(always)]
     unsafe fn load_f32_ptr(p: *const f32) -> Self::R {
         (S::load_f32_ptr(p), S::load_f32_ptr(p.add(S::W)))
     }
@@ -934,17 +954,25 @@ mod x86 {
         const TABLE16: bool = true;
         #[inline(always)]
         fn exp2_sixteenths(k_m: __m512d, k: __m512d) -> __m512d {
+            let f = Self::lookup16(&super::EXP2_SIXTEENTHS, k_m);
+            // vscalefpd multiplies by 2^floor(k/16) (k/16 is exact)
+            unsafe { _mm512_scalef_pd(f, _mm512_mul_pd(k, _mm512_set1_pd(1.0 / 16.0))) }
+        }
+        #[inline(always)]
+        fn lookup16(t: &[f64; 16], j_m: __m512d) -> __m512d {
             unsafe {
                 // vpermt2pd: index bits 2..0 pick the element, bit 3 the half of the table
-                let t = super::EXP2_SIXTEENTHS.as_ptr();
-                let f = _mm512_permutex2var_pd(
-                    _mm512_loadu_pd(t),
-                    _mm512_castpd_si512(k_m),
-                    _mm512_loadu_pd(t.add(8)),
-                );
-                // vscalefpd multiplies by 2^floor(k/16) (k/16 is exact)
-                _mm512_scalef_pd(f, _mm512_mul_pd(k, _mm512_set1_pd(1.0 / 16.0)))
+                let p = t.as_ptr();
+                _mm512_permutex2var_pd(
+                    _mm512_loadu_pd(p),
+                    _mm512_castpd_si512(j_m),
+                    _mm512_loadu_pd(p.add(8)),
+                )
             }
+        }
+        #[inline(always)]
+        fn add_where(k: __mmask8, a: __m512d, b: __m512d) -> __m512d {
+            unsafe { _mm512_mask_add_pd(a, k, a, b) }
         }
     }
 

@@ -372,6 +372,8 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
             let c = Vx::<S>::load(&p.damper.constant, u);
             (c - res).store(&mut p.damper.constant, u);
         }
+        // segments of the curve as adjusted, for a uniform block of a long table
+        p.damper.segments = params::Segments::of(&p.damper).map(Box::new);
     }
     let h = E::<S>::from_f64(dt);
     let mut steps = [0u64; N];
@@ -520,6 +522,43 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn segment_sum_is_the_hinge_sum_on_avx512() {
+        #[cfg(target_arch = "x86_64")]
+        if Isa::Avx512.supported() {
+            // the kernel's search against the scalar mirror of params' tests, on registers of
+            // 8 lanes, across every segment and beyond both ends
+            let v = [
+                -1.0, -0.5, -0.3, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0,
+            ];
+            let f = [
+                -2000.0, -1150.0, -805.0, -620.0, -325.0, -170.0, 0.0, 120.0, 225.0, 430.0, 560.0,
+                800.0, 1390.0,
+            ];
+            let h = params::Hinges::table(&v, &f);
+            let t = params::tests::segments(&h).unwrap();
+            let lanes = params::LaneHinges::<f64, 8>::new(&vec![h.clone(); 8]);
+            for j in 0..2000 {
+                let x: [f64; 8] =
+                    std::array::from_fn(|k| -1.6 + 3.2 * (8 * j + k) as f64 / 16_000.0);
+                let mut seg = [0.0; 8];
+                let mut hin = [0.0; 8];
+                // SAFETY of the intrinsics: the CPU has AVX-512 (checked above)
+                kernel::segment_sum::<Avx512D>(&t, Vx::load(&x, 0)).store(&mut seg, 0);
+                kernel::hinge_sum::<Avx512D, 8>(&lanes, 0, Vx::load(&x, 0)).store(&mut hin, 0);
+                for k in 0..8 {
+                    assert_eq!(
+                        seg[k],
+                        params::tests::segment_eval(&t, x[k]),
+                        "x = {}",
+                        x[k]
+                    );
+                    assert!((seg[k] - hin[k]).abs() < 1e-14 * 2000.0, "x = {}", x[k]);
+                }
+            }
+        }
+    }
 
     #[test]
     fn first_observed_sample_is_the_references() {

@@ -176,10 +176,113 @@ pub struct LaneHinges<E, const N: usize> {
     pub right: Vec<([E; N], [E; N])>,
     /// Left hinges.
     pub left: Vec<([E; N], [E; N])>,
+    /// The same curve as segments, where every lane has it and it has enough hinges
+    /// ([`Segments::of`]).
+    pub segments: Option<Box<Segments<E>>>,
+}
+
+/// A piecewise-linear curve of `K` break points (`LOOKUP_MIN_HINGES <= K <= 15`) as its
+/// `K + 1` segments `y = a_i x + b_i`, for a branch-free binary search of 4 table look-ups
+/// (`vpermt2pd`) instead of a hinge sum of `2 K` operations: `i` is the number of break
+/// points below `x`, found by testing the sorted points `B` (padded with `+∞` to 16) at `7`,
+/// `i + 3`, `i + 1`, `i`. The look-up tables are `B` shifted for each step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segments<E> {
+    /// `B_7`.
+    pub b7: E,
+    /// `B_{j+3}` (second step, `j` in 0, 8).
+    pub b3: [E; 16],
+    /// `B_{j+1}` (third step, `j` in 0, 4, 8, 12).
+    pub b1: [E; 16],
+    /// `B_j` (last step).
+    pub b0: [E; 16],
+    /// Slopes `a_i`.
+    pub slope: [E; 16],
+    /// Intercepts `b_i`.
+    pub intercept: [E; 16],
+}
+
+/// Hinge sums of fewer break points stay sums: the search costs about 14 operations, a sum of
+/// `K` hinges `2 K + 2`.
+pub const LOOKUP_MIN_HINGES: usize = 7;
+
+impl<E: Real> Segments<E> {
+    /// The segments of lane 0's curve of `h`, if every lane has the same curve and it has
+    /// `LOOKUP_MIN_HINGES` to 15 break points. The slopes and intercepts are those of the
+    /// hinge form in f64 (each segment's `s_a + Σ Δs` and `c + Σ Δs x_k`), rounded once.
+    pub fn of<const N: usize>(h: &LaneHinges<E, N>) -> Option<Self> {
+        let same = |a: &[E; N]| {
+            a.iter()
+                .all(|x| x.to_f64().to_bits() == a[0].to_f64().to_bits())
+        };
+        let uniform = same(&h.slope)
+            && same(&h.constant)
+            && h.right
+                .iter()
+                .chain(&h.left)
+                .all(|(x, d)| same(x) && same(d));
+        let k = h.right.len() + h.left.len();
+        if !uniform || !(LOOKUP_MIN_HINGES..=15).contains(&k) {
+            return None;
+        }
+        let right: Vec<(f64, f64)> = h
+            .right
+            .iter()
+            .map(|(x, d)| (x[0].to_f64(), d[0].to_f64()))
+            .collect();
+        let left: Vec<(f64, f64)> = h
+            .left
+            .iter()
+            .map(|(x, d)| (x[0].to_f64(), d[0].to_f64()))
+            .collect();
+        let mut b: Vec<f64> = right.iter().chain(&left).map(|p| p.0).collect();
+        b.sort_by(f64::total_cmp);
+        if b.windows(2).any(|w| w[0] >= w[1]) || b.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        let (s0, c0) = (h.slope[0].to_f64(), h.constant[0].to_f64());
+        let mut slope = [E::ZERO; 16];
+        let mut intercept = [E::ZERO; 16];
+        for i in 0..=k {
+            // a point inside segment i: above b[i-1], below b[i]
+            let x = match (i.checked_sub(1).map(|j| b[j]), b.get(i)) {
+                (None, Some(&hi)) => hi - 1.0,
+                (Some(lo), Some(&hi)) => 0.5 * (lo + hi),
+                (Some(lo), None) => lo + 1.0,
+                (None, None) => 0.0,
+            };
+            let (mut a, mut c) = (s0, c0);
+            for &(xk, d) in &right {
+                if x > xk {
+                    a += d;
+                } else {
+                    c += d * xk;
+                }
+            }
+            for &(xk, d) in &left {
+                if x < xk {
+                    a += d;
+                } else {
+                    c += d * xk;
+                }
+            }
+            slope[i] = E::from_f64(a);
+            intercept[i] = E::from_f64(c);
+        }
+        let at = |j: usize| b.get(j).map_or(E::INFINITY, |&x| E::from_f64(x));
+        Some(Self {
+            b7: at(7),
+            b3: std::array::from_fn(|j| at(j + 3)),
+            b1: std::array::from_fn(|j| at(j + 1)),
+            b0: std::array::from_fn(at),
+            slope,
+            intercept,
+        })
+    }
 }
 
 impl<E: Real, const N: usize> LaneHinges<E, N> {
-    fn new(h: &[Hinges]) -> Self {
+    pub(crate) fn new(h: &[Hinges]) -> Self {
         let nr = h.iter().map(|c| c.right.len()).max().unwrap_or(0);
         let nl = h.iter().map(|c| c.left.len()).max().unwrap_or(0);
         let mut out = Self {
@@ -187,6 +290,7 @@ impl<E: Real, const N: usize> LaneHinges<E, N> {
             constant: [E::ZERO; N],
             right: vec![([E::ZERO; N], [E::ZERO; N]); nr],
             left: vec![([E::ZERO; N], [E::ZERO; N]); nl],
+            segments: None,
         };
         for (i, c) in h.iter().enumerate() {
             out.slope[i] = E::from_f64(c.slope);
@@ -508,9 +612,66 @@ pub fn smoothing_velocity(v_eps: f64) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::Hinges;
+pub(crate) mod tests {
+    use super::{Hinges, LaneHinges, Segments};
     use crate::model::PiecewiseLinear;
+
+    /// The damper table of 12 distinct slopes (m/s, N): 11 hinges.
+    const DISTINCT_V: [f64; 13] = [
+        -1.0, -0.5, -0.3, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0,
+    ];
+    const DISTINCT_F: [f64; 13] = [
+        -2000.0, -1150.0, -805.0, -620.0, -325.0, -170.0, 0.0, 120.0, 225.0, 430.0, 560.0, 800.0,
+        1390.0,
+    ];
+
+    /// [`Segments`] evaluated as the kernel's search does it, in scalar f64.
+    pub(crate) fn segment_eval(t: &Segments<f64>, x: f64) -> f64 {
+        let mut i = if x > t.b7 { 8 } else { 0 };
+        for (b, s) in [(&t.b3, 4), (&t.b1, 2), (&t.b0, 1)] {
+            if x > b[i] {
+                i += s;
+            }
+        }
+        t.slope[i].mul_add(x, t.intercept[i])
+    }
+
+    /// Segments of `h` in every one of 8 lanes.
+    pub(crate) fn segments(h: &Hinges) -> Option<Segments<f64>> {
+        Segments::of(&LaneHinges::<f64, 8>::new(&vec![h.clone(); 8]))
+    }
+
+    #[test]
+    fn segments_equal_the_table() {
+        let h = Hinges::table(&DISTINCT_V, &DISTINCT_F);
+        assert_eq!(h.right.len() + h.left.len(), 11);
+        let t = segments(&h).expect("11 hinges in every lane");
+        let r = PiecewiseLinear::new(DISTINCT_V.to_vec(), DISTINCT_F.to_vec());
+        let mut w: f64 = 0.0;
+        for j in 0..=40_000 {
+            let v = -1.5 + 3.0 * j as f64 / 40_000.0;
+            w = w.max((segment_eval(&t, v) - r.eval(v)).abs());
+        }
+        for &v in &DISTINCT_V {
+            w = w.max((segment_eval(&t, v) - r.eval(v)).abs());
+        }
+        assert!(w < 1e-14 * 2000.0, "segments off the table by {w:e} N");
+        // the last step's table is the sorted break points, padded with +inf
+        assert_eq!(&t.b0[..11], &DISTINCT_V[1..12]);
+        assert!(t.b0[11..].iter().all(|b| *b == f64::INFINITY));
+    }
+
+    #[test]
+    fn segments_only_for_long_uniform_tables() {
+        let h = Hinges::table(&DISTINCT_V, &DISTINCT_F);
+        // lanes with different curves keep the hinge sum
+        let mut lanes = vec![h.clone(); 8];
+        lanes[5].constant += 1.0;
+        assert!(Segments::of(&LaneHinges::<f64, 8>::new(&lanes)).is_none());
+        // so does a short table (the bench damper: 3 hinges)
+        assert!(segments(&Hinges::bilinear(2300.0, 1180.0, 0.2)).is_none());
+        assert!(segments(&h).is_some());
+    }
 
     /// The hinge form against the reference's interpolation, on and between the points and
     /// beyond both ends: the largest difference (in units of the table's largest |y|).
