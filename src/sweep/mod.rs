@@ -174,7 +174,6 @@ impl SweepFile {
         if self.axes.is_empty() {
             return Ok(self.spec.clone());
         }
-        let bad = |e: toml::de::Error| Error::Other(format!("variant {index}: {}", e.message()));
         // Only the sections the axes touch are read again, into a copy of the base spec.
         let mut sections = toml::Table::new();
         for a in &self.axes {
@@ -183,12 +182,13 @@ impl SweepFile {
                 sections.insert(key.to_string(), v.clone());
             }
         }
-        for (a, v) in self.axes.iter().zip(self.parameters(index)) {
-            set_dotted(&mut sections, &a.parameter, v).map_err(Error::Other)?;
-        }
+        self.set_axes(&mut sections, index)?;
         let mut spec = self.spec.clone();
         for (key, v) in sections {
-            if !spec.replace_section(&key, v).map_err(bad)? {
+            let replaced = spec
+                .replace_section(&key, v)
+                .map_err(|e| variant_error(index, e))?;
+            if !replaced {
                 return self.variant_spec_whole(index);
             }
         }
@@ -198,12 +198,18 @@ impl SweepFile {
     /// [`SweepFile::variant_spec`] through the whole file: an axis outside every section.
     fn variant_spec_whole(&self, index: usize) -> Result<SweepSpec> {
         let mut t = self.table.clone();
-        for (a, v) in self.axes.iter().zip(self.parameters(index)) {
-            set_dotted(&mut t, &a.parameter, v).map_err(Error::Other)?;
-        }
+        self.set_axes(&mut t, index)?;
         toml::Value::Table(t)
             .try_into::<SweepSpec>()
-            .map_err(|e| Error::Other(format!("variant {index}: {}", e.message())))
+            .map_err(|e| variant_error(index, e))
+    }
+
+    /// Sets every axis parameter of `t` to its value in variant `index`.
+    fn set_axes(&self, t: &mut toml::Table, index: usize) -> Result<()> {
+        for (a, v) in self.axes.iter().zip(self.parameters(index)) {
+            set_dotted(t, &a.parameter, v).map_err(Error::Other)?;
+        }
+        Ok(())
     }
 
     /// The checked run plan of variant `index`, time step included.
@@ -312,6 +318,11 @@ pub fn set_dotted(t: &mut toml::Table, path: &str, v: f64) -> std::result::Resul
     };
     cur.insert(last.to_string(), new);
     Ok(())
+}
+
+/// A variant's values that do not deserialize.
+fn variant_error(index: usize, e: toml::de::Error) -> Error {
+    Error::Other(format!("variant {index}: {}", e.message()))
 }
 
 #[cfg(test)]

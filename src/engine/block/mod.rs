@@ -372,8 +372,11 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
             let c = Vx::<S>::load(&p.damper.constant, u);
             (c - res).store(&mut p.damper.constant, u);
         }
-        // segments of the curve as adjusted, for a uniform block of a long table
-        p.damper.segments = params::Segments::of(&p.damper).map(Box::new);
+        // segments of the curve as adjusted, for a uniform block of a long table, where the
+        // registers look them up
+        if S::TABLE16 {
+            p.damper.segments = params::Segments::of(&p.damper).map(Box::new);
+        }
     }
     let h = E::<S>::from_f64(dt);
     let mut steps = [0u64; N];
@@ -529,14 +532,7 @@ mod tests {
         if Isa::Avx512.supported() {
             // the kernel's search against the scalar mirror of params' tests, on registers of
             // 8 lanes, across every segment and beyond both ends
-            let v = [
-                -1.0, -0.5, -0.3, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0,
-            ];
-            let f = [
-                -2000.0, -1150.0, -805.0, -620.0, -325.0, -170.0, 0.0, 120.0, 225.0, 430.0, 560.0,
-                800.0, 1390.0,
-            ];
-            let h = params::Hinges::table(&v, &f);
+            let h = params::Hinges::table(&params::tests::DISTINCT_V, &params::tests::DISTINCT_F);
             let t = params::tests::segments(&h).unwrap();
             let lanes = params::LaneHinges::<f64, 8>::new(&vec![h.clone(); 8]);
             for j in 0..2000 {

@@ -617,10 +617,10 @@ pub(crate) mod tests {
     use crate::model::PiecewiseLinear;
 
     /// The damper table of 12 distinct slopes (m/s, N): 11 hinges.
-    const DISTINCT_V: [f64; 13] = [
+    pub(crate) const DISTINCT_V: [f64; 13] = [
         -1.0, -0.5, -0.3, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0,
     ];
-    const DISTINCT_F: [f64; 13] = [
+    pub(crate) const DISTINCT_F: [f64; 13] = [
         -2000.0, -1150.0, -805.0, -620.0, -325.0, -170.0, 0.0, 120.0, 225.0, 430.0, 560.0, 800.0,
         1390.0,
     ];
@@ -646,16 +646,8 @@ pub(crate) mod tests {
         let h = Hinges::table(&DISTINCT_V, &DISTINCT_F);
         assert_eq!(h.right.len() + h.left.len(), 11);
         let t = segments(&h).expect("11 hinges in every lane");
-        let r = PiecewiseLinear::new(DISTINCT_V.to_vec(), DISTINCT_F.to_vec());
-        let mut w: f64 = 0.0;
-        for j in 0..=40_000 {
-            let v = -1.5 + 3.0 * j as f64 / 40_000.0;
-            w = w.max((segment_eval(&t, v) - r.eval(v)).abs());
-        }
-        for &v in &DISTINCT_V {
-            w = w.max((segment_eval(&t, v) - r.eval(v)).abs());
-        }
-        assert!(w < 1e-14 * 2000.0, "segments off the table by {w:e} N");
+        let w = off_table(&DISTINCT_V, &DISTINCT_F, |v| segment_eval(&t, v));
+        assert!(w < 1e-14, "segments off the table by {w:e} of its scale");
         // the last step's table is the sorted break points, padded with +inf
         assert_eq!(&t.b0[..11], &DISTINCT_V[1..12]);
         assert!(t.b0[11..].iter().all(|b| *b == f64::INFINITY));
@@ -673,21 +665,23 @@ pub(crate) mod tests {
         assert!(segments(&h).is_some());
     }
 
-    /// The hinge form against the reference's interpolation, on and between the points and
-    /// beyond both ends: the largest difference (in units of the table's largest |y|).
-    fn worst(x: &[f64], y: &[f64]) -> (Hinges, f64) {
-        let h = Hinges::table(x, y);
+    /// `eval` against the reference's interpolation of the table `(x, y)`, on and between the
+    /// points and 0.5 beyond both ends: the largest difference (in units of the table's
+    /// largest |y|).
+    fn off_table(x: &[f64], y: &[f64], eval: impl Fn(f64) -> f64) -> f64 {
         let t = PiecewiseLinear::new(x.to_vec(), y.to_vec());
         let (lo, hi) = (x[0] - 0.5, x[x.len() - 1] + 0.5);
         let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let mut w: f64 = 0.0;
-        for j in 0..=20_000 {
-            let v = lo + (hi - lo) * j as f64 / 20_000.0;
-            w = w.max((h.eval(v) - t.eval(v)).abs() / scale);
-        }
-        for &v in x {
-            w = w.max((h.eval(v) - t.eval(v)).abs() / scale);
-        }
+        let grid = (0..=40_000).map(|j| lo + (hi - lo) * j as f64 / 40_000.0);
+        grid.chain(x.iter().copied())
+            .map(|v| (eval(v) - t.eval(v)).abs() / scale)
+            .fold(0.0, f64::max)
+    }
+
+    /// The hinge form of a table and how far it is off the table ([`off_table`]).
+    fn worst(x: &[f64], y: &[f64]) -> (Hinges, f64) {
+        let h = Hinges::table(x, y);
+        let w = off_table(x, y, |v| h.eval(v));
         (h, w)
     }
 
