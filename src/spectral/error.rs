@@ -136,4 +136,66 @@ pub enum SpectralError {
         /// Actual length (samples).
         len: usize,
     },
+
+    /// A window, detrend or preset name that is not known.
+    #[error("unknown {what} \"{name}\"; known: {known}")]
+    UnknownName {
+        /// What was named: `window`, `detrend`, `preset`.
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The names known.
+        known: &'static str,
+    },
+
+    /// Two options that cannot be given together.
+    #[error("cannot be combined with {other}: {reason}")]
+    Conflict {
+        /// The other option.
+        other: &'static str,
+        /// Why, and what to give instead.
+        reason: &'static str,
+    },
+
+    /// A window whose samples are all zero (a symmetric Hann of 2 samples).
+    #[error(
+        "the {symmetry} {kind} window of {nperseg} samples is all zeros: every segment would be \
+         weighted by 0 and every bin of the estimate would be NaN (use a longer segment or a \
+         periodic window)",
+        symmetry = symmetry.name()
+    )]
+    ZeroWindow {
+        /// Its shape.
+        kind: super::window::WindowKind,
+        /// Its symmetry.
+        symmetry: super::window::Symmetry,
+        /// Segment length (samples).
+        nperseg: usize,
+    },
+
+    /// A detrend that removes every sample of a segment this short.
+    #[error(
+        "detrend = {detrend} leaves nothing of a segment of {nperseg} sample(s): every spectrum \
+         would be 0 and every bin of the estimate NaN (use segments of at least {min} samples, \
+         or detrend none)",
+        min = detrend.min_segment()
+    )]
+    DetrendRemovesAll {
+        /// The detrend.
+        detrend: super::detrend::Detrend,
+        /// Segment length (samples).
+        nperseg: usize,
+    },
+
+    /// The periodogram scale `1/(fs Σw²)` (or `1/(Σw)²`) is not finite.
+    #[error(
+        "the periodogram scale is {scale:e} at fs = {fs:e} Hz: not a finite positive number, so \
+         every bin would be infinite or NaN (give the sample rate in Hz)"
+    )]
+    ScaleNotFinite {
+        /// The sample rate (Hz).
+        fs: f64,
+        /// The scale.
+        scale: f64,
+    },
 }

@@ -8,7 +8,9 @@
 //! `y` relative to `x`, and `H1 = Pxy / Pxx` is the FRF from `x` to `y`.
 //!
 //! * [`mod@window`]: Hann, Hamming, boxcar, flat top; periodic and symmetric.
-//! * [`detrend`]: none, constant, linear.
+//! * [`detrend`]: none, constant, linear (a two-pass mean: exact at large offsets).
+//! * [`request`]: [`WelchRequest`], options as a user gives them (a preset,
+//!   explicit overrides), resolved and checked for a signal.
 //! * [`mod@welch`]: [`WelchOptions`], [`welch()`], [`csd()`] and the multi-channel
 //!   [`cross_spectra()`] (one input, many outputs, one FFT per segment and
 //!   channel).
@@ -34,6 +36,7 @@
 pub mod detrend;
 pub mod error;
 pub mod frf;
+pub mod request;
 pub mod streaming;
 pub mod welch;
 pub mod window;
@@ -46,6 +49,7 @@ pub use frf::{
     coherence, coherence_from_spectra, estimate_frf, estimate_frfs, gain, gain_db, h1, h2, phase,
     tfestimate, unwrap_phase, Frf,
 };
+pub use request::{OptionError, Preset, WelchRequest};
 pub use streaming::StreamingWelch;
 pub use welch::{
     cross_spectra, csd, median_bias, welch, Average, CrossSpectra, Csd, Psd, Scaling, Sides,

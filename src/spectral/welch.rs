@@ -205,13 +205,14 @@ impl WelchOptions {
         self
     }
     /// With an overlap given as a fraction of `nperseg` in `[0, 1)`,
-    /// `noverlap = ⌊fraction · nperseg⌋`.
+    /// `noverlap = ⌊fraction · nperseg⌋` of the decimal product: a product
+    /// within 1e-9 (relative) of an integer is that integer, so that
+    /// `0.57 · 100 = 56.99999999999999` in floating point gives 57, not 56.
     pub fn with_overlap_fraction(mut self, fraction: f64) -> Result<Self, SpectralError> {
         if !(0.0..1.0).contains(&fraction) {
             return Err(SpectralError::InvalidOverlapFraction { fraction });
         }
-        self.noverlap =
-            ((fraction * self.nperseg as f64).floor() as usize).min(self.nperseg.saturating_sub(1));
+        self.noverlap = overlap_samples(fraction, self.nperseg);
         Ok(self)
     }
     /// With another FFT length (samples, zero padding).
@@ -332,7 +333,20 @@ impl WelchOptions {
     }
 }
 
-fn check_fs(fs: f64) -> Result<(), SpectralError> {
+/// `⌊fraction · nperseg⌋`, with a product within 1e-9 (relative) of an
+/// integer taken as that integer; at most `nperseg - 1`.
+fn overlap_samples(fraction: f64, nperseg: usize) -> usize {
+    let p = fraction * nperseg as f64;
+    let nearest = p.round();
+    let n = if (p - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+        nearest
+    } else {
+        p.floor()
+    };
+    (n as usize).min(nperseg.saturating_sub(1))
+}
+
+pub(crate) fn check_fs(fs: f64) -> Result<(), SpectralError> {
     if fs.is_finite() && fs > 0.0 {
         Ok(())
     } else {

@@ -71,6 +71,16 @@ impl Window {
 }
 
 impl WindowKind {
+    /// The name used on the command line and in sweep files.
+    pub fn name(self) -> &'static str {
+        match self {
+            WindowKind::Hann => "hann",
+            WindowKind::Hamming => "hamming",
+            WindowKind::Boxcar => "boxcar",
+            WindowKind::FlatTop => "flattop",
+        }
+    }
+
     /// The cosine-series coefficients `a_k` of this window.
     pub fn coefficients(self) -> &'static [f64] {
         const HANN: [f64; 2] = [0.5, 0.5];
@@ -89,6 +99,40 @@ impl WindowKind {
             WindowKind::Hamming => &HAMMING,
             WindowKind::Boxcar => &BOXCAR,
             WindowKind::FlatTop => &FLATTOP,
+        }
+    }
+}
+
+impl std::fmt::Display for WindowKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for WindowKind {
+    type Err = super::error::SpectralError;
+    /// `hann`, `hamming`, `boxcar` (or `rectangular`), `flattop`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "hann" => Ok(WindowKind::Hann),
+            "hamming" => Ok(WindowKind::Hamming),
+            "boxcar" | "rectangular" => Ok(WindowKind::Boxcar),
+            "flattop" => Ok(WindowKind::FlatTop),
+            _ => Err(super::error::SpectralError::UnknownName {
+                what: "window",
+                name: s.to_string(),
+                known: "hann, hamming, boxcar, flattop",
+            }),
+        }
+    }
+}
+
+impl Symmetry {
+    /// `periodic` or `symmetric`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Symmetry::Periodic => "periodic",
+            Symmetry::Symmetric => "symmetric",
         }
     }
 }
