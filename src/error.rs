@@ -81,6 +81,14 @@ pub enum Error {
     /// feature the shader does not support (the message says which).
     #[error("GPU: {0}")]
     Gpu(String),
+    /// A command-line option with a value the command cannot use (the message names the flag).
+    #[error("{option}: {reason}")]
+    InvalidOption {
+        /// The flag, e.g. `--rtol`.
+        option: String,
+        /// What is wrong and what would be right.
+        reason: String,
+    },
     /// Anything else with a message.
     #[error("{0}")]
     Other(String),

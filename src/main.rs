@@ -63,17 +63,26 @@ enum Command {
         out: PathBuf,
     },
     /// Compare two run directories array by array; exit 1 beyond tolerance.
+    ///
+    /// Finite values differ beyond `atol + rtol |b|`. Phase arrays (unit rad in a manifest, or
+    /// named phase_* / *_phase_*) are compared by their wrapped difference against
+    /// --phase-atol. NaN against NaN and an infinity against the same infinity are equal by
+    /// rule (counted in the report); any other pair with a non-finite side is a difference,
+    /// located by its grid coordinates.
     Compare {
         /// Run directory A.
         a: PathBuf,
         /// Run directory B (the reference: relative differences are taken against it).
         b: PathBuf,
-        /// Relative tolerance.
+        /// Relative tolerance (finite, >= 0).
         #[arg(long, default_value_t = 1e-6)]
         rtol: f64,
-        /// Absolute tolerance (in each array's unit).
+        /// Absolute tolerance (in each array's unit; finite, >= 0).
         #[arg(long, default_value_t = 0.0)]
         atol: f64,
+        /// Tolerance of phase arrays: wrapped |a - b| in rad [default: the value of --rtol].
+        #[arg(long)]
+        phase_atol: Option<f64>,
     },
     /// Print the embedded default sweep file (a starting point to copy).
     Default,
@@ -97,6 +106,9 @@ enum Command {
     },
     /// Estimate H1, H2 and coherence from measured time histories (CSV with a header, or .npy
     /// with columns named 0, 1, ...).
+    ///
+    /// Writes <out>/manifest.json last; an --out holding files is refused unless --overwrite.
+    /// Inputs whose estimate would be NaN in every bin are refused before anything is written.
     Estimate {
         /// The file of time histories.
         #[arg(long)]
@@ -113,30 +125,44 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out/estimate")]
         out: PathBuf,
-        /// `tfestimate` for MATLAB's defaults; otherwise the options below.
+        /// Replace a previous estimate in --out (its files are deleted first).
         #[arg(long)]
-        preset: Option<String>,
+        overwrite: bool,
+        /// `tfestimate` for MATLAB's defaults (symmetric Hamming of floor(N/4.5) samples, 50 %
+        /// overlap, nfft max(256, next power of 2), no detrend); --segment-length, --window,
+        /// --overlap/--noverlap, --nfft and --detrend given with it override its defaults (a
+        /// segment length recomputes the overlap and nfft defaults; the window stays symmetric);
+        /// --resolution is refused with it.
+        #[arg(long)]
+        preset: Option<frfsweep::spectral::Preset>,
         /// Frequency resolution (Hz); segment length = fs / resolution [default 0.05].
         #[arg(long)]
         resolution: Option<f64>,
         /// Segment length (samples); overrides --resolution.
         #[arg(long)]
         segment_length: Option<usize>,
-        /// Segment overlap (fraction in [0, 1)) [default 0.5].
-        #[arg(long)]
+        /// Segment overlap (fraction in [0, 1); noverlap = floor(fraction x length), a product
+        /// within 1e-9 of an integer taken as that integer) [default 0.5].
+        #[arg(long, conflicts_with = "noverlap")]
         overlap: Option<f64>,
+        /// Segment overlap in samples (scipy's noverlap).
+        #[arg(long)]
+        noverlap: Option<usize>,
         /// FFT length (samples, zero padding).
         #[arg(long)]
         nfft: Option<usize>,
         /// hann, hamming, boxcar, flattop [default hann].
         #[arg(long)]
-        window: Option<String>,
-        /// Symmetric window instead of periodic.
+        window: Option<frfsweep::spectral::WindowKind>,
+        /// Symmetric window instead of periodic (applies to the default hann too).
         #[arg(long)]
         symmetric: bool,
-        /// none, constant, linear [default constant].
+        /// none, constant, linear [default constant; none with --preset tfestimate].
         #[arg(long)]
-        detrend: Option<String>,
+        detrend: Option<frfsweep::spectral::Detrend>,
+        /// Figure formats, comma separated: png, svg (or none).
+        #[arg(long, value_delimiter = ',', default_value = "png,svg")]
+        formats: Vec<String>,
     },
 }
 
@@ -343,39 +369,17 @@ fn real_main() -> Result<()> {
                 s.out_dir.display()
             );
         }
-        Command::Compare { a, b, rtol, atol } => {
-            let c = frfsweep::commands::compare::compare(&a, &b, rtol, atol)?;
-            println!(
-                "{:<40} {:>9} {:>11} {:>11} {:>11} {:>6}  worst at",
-                "array", "values", "max |a-b|", "max rel", "median rel", "over"
-            );
-            for d in &c.arrays {
-                println!(
-                    "{:<40} {:>9} {:>11.3e} {:>11.3e} {:>11.3e} {:>6}  {:?}{}",
-                    d.name,
-                    d.compared,
-                    d.max_abs,
-                    d.max_rel,
-                    d.median_rel,
-                    d.violations,
-                    d.worst_coords,
-                    if d.nan_mismatch > 0 {
-                        format!(" ({} NaN in one run only)", d.nan_mismatch)
-                    } else {
-                        String::new()
-                    }
-                );
-            }
-            for n in &c.only_in_one {
-                println!("{n}: in one run only");
-            }
-            for n in &c.shape_mismatch {
-                println!("shape differs: {n}");
-            }
-            if c.passed() {
-                println!("PASS: every array within rtol {rtol:e}, atol {atol:e}");
-            } else {
-                println!("FAIL: differences beyond rtol {rtol:e}, atol {atol:e}");
+        Command::Compare {
+            a,
+            b,
+            rtol,
+            atol,
+            phase_atol,
+        } => {
+            let t = frfsweep::commands::compare::Tolerances::new(rtol, atol, phase_atol);
+            let c = frfsweep::commands::compare::compare(&a, &b, &t)?;
+            print!("{}", c.report());
+            if !c.passed() {
                 std::process::exit(1);
             }
         }
@@ -412,41 +416,48 @@ fn real_main() -> Result<()> {
             output_column,
             fs,
             out,
+            overwrite,
             preset,
             resolution,
             segment_length,
             overlap,
+            noverlap,
             nfft,
             window,
             symmetric,
             detrend,
+            formats,
         } => {
-            let spectral = frfsweep::sweep::spec::SpectralSpec {
+            let welch = frfsweep::spectral::WelchRequest {
                 preset,
                 resolution,
                 segment_length,
                 overlap,
+                noverlap,
                 nfft,
                 window,
                 symmetric,
                 detrend,
-                band: None,
             };
-            let frfs = frfsweep::commands::estimate::run(
+            let e = frfsweep::commands::estimate::run(
                 &frfsweep::commands::estimate::EstimateOptions {
                     input,
                     input_column,
-                    output_columns: output_column.clone(),
+                    output_columns: output_column,
                     fs,
-                    spectral,
+                    welch,
                     out: out.clone(),
-                    formats: vec!["png".into(), "svg".into()],
+                    formats,
+                    overwrite,
                 },
             )?;
+            for n in &e.notes {
+                eprintln!("note: {n}");
+            }
             println!(
                 "{} frequencies, {} segments; wrote {}",
-                frfs[0].freqs.len(),
-                frfs[0].n_segments,
+                e.frfs[0].freqs.len(),
+                e.frfs[0].n_segments,
                 out.display()
             );
         }

@@ -335,3 +335,307 @@ fn npy_writers_round_trip() {
     let e = write_npy_1d_atomic(&bad, &b).unwrap_err();
     assert!(e.to_string().contains("x.npy"), "{e}");
 }
+
+// ------------------------------------------------------------ `frfsweep estimate` as a user runs it
+
+fn frfsweep(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_frfsweep"))
+        .args(args)
+        .output()
+        .expect("binary runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A CSV of 2,000 samples at 100 Hz: `x` a pseudo-random input, `y` and `a-b`, `a_b`, `A_B`
+/// responses, `zero` all zeros, `const` a constant.
+fn measured(dir: &Path) -> String {
+    let mut s = String::from("x,y,a-b,a_b,A_B,zero,const\n");
+    let mut r: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut prev = 0.0;
+    for _ in 0..2000 {
+        r ^= r << 13;
+        r ^= r >> 7;
+        r ^= r << 17;
+        let x = (r >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        let y = 0.6 * x + 0.3 * prev;
+        prev = x;
+        s.push_str(&format!("{x},{y},{y},{},{},0,3.5\n", 2.0 * y, -y));
+    }
+    write(dir, "m.csv", s.as_bytes()).display().to_string()
+}
+
+/// `estimate` of `csv` into `out` at 100 Hz, input column `x` unless `extra` names one.
+fn estimate(csv: &str, out: &Path, extra: &[&str]) -> (bool, String, String) {
+    let o = out.display().to_string();
+    let mut a = vec!["estimate", "--input", csv, "--out", &o];
+    if !extra.contains(&"--input-column") {
+        a.extend_from_slice(&["--input-column", "x"]);
+    }
+    if !extra.contains(&"--fs") {
+        a.extend_from_slice(&["--fs", "100"]);
+    }
+    a.extend_from_slice(extra);
+    frfsweep(&a)
+}
+
+fn entries(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|r| {
+            r.map(|e| e.unwrap().file_name().into_string().unwrap())
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+#[test]
+fn estimate_refuses_columns_that_share_a_file_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = measured(dir.path());
+    let out = dir.path().join("e");
+    for (a, b, shared) in [("a-b", "a_b", "a_b"), ("a_b", "A_B", "a_b"), ("y", "y", "")] {
+        let (ok, _, err) = estimate(
+            &csv,
+            &out,
+            &[
+                "--output-column",
+                a,
+                "--output-column",
+                b,
+                "--segment-length",
+                "200",
+            ],
+        );
+        assert!(!ok, "{a} {b}");
+        assert!(err.contains("--output-column"), "{err}");
+        if shared.is_empty() {
+            assert!(err.contains("given twice"), "{err}");
+        } else {
+            assert!(err.contains(&format!("h1_gain_{shared}.npy")), "{err}");
+        }
+        assert!(entries(&out).is_empty(), "written: {:?}", entries(&out));
+    }
+    // Distinct names are fine.
+    let (ok, _, err) = estimate(
+        &csv,
+        &out,
+        &[
+            "--output-column",
+            "a-b",
+            "--output-column",
+            "y",
+            "--formats",
+            "none",
+        ],
+    );
+    assert!(ok, "{err}");
+}
+
+#[test]
+fn estimate_refuses_inputs_that_are_nan_in_every_bin() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = measured(dir.path());
+    let out = dir.path().join("e");
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["--input-column", "zero", "--output-column", "y"],
+            "input column \"zero\" carries no signal",
+        ),
+        (
+            &["--input-column", "const", "--output-column", "y"],
+            "input column \"const\" carries no signal",
+        ),
+        (
+            &["--output-column", "zero"],
+            "output column \"zero\" carries no signal",
+        ),
+        (
+            &["--output-column", "y", "--fs", "1e-300"],
+            "--detrend: detrend = constant leaves nothing of a segment of 1 sample",
+        ),
+        (
+            &[
+                "--output-column",
+                "y",
+                "--segment-length",
+                "2",
+                "--symmetric",
+            ],
+            "--window: the symmetric hann window of 2 samples is all zeros",
+        ),
+        (
+            &[
+                "--output-column",
+                "y",
+                "--segment-length",
+                "2",
+                "--detrend",
+                "linear",
+            ],
+            "--detrend: detrend = linear leaves nothing",
+        ),
+    ];
+    for (extra, msg) in cases {
+        let (ok, _, err) = estimate(&csv, &out, extra);
+        assert!(!ok && err.contains(msg), "{extra:?}: {err}");
+        assert!(
+            entries(&out).is_empty(),
+            "{extra:?} wrote {:?}",
+            entries(&out)
+        );
+    }
+}
+
+#[test]
+fn estimate_of_one_sample_segments_writes_data_and_skips_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = measured(dir.path());
+    let out = dir.path().join("e");
+    let (ok, stdout, err) = estimate(
+        &csv,
+        &out,
+        &[
+            "--output-column",
+            "y",
+            "--segment-length",
+            "1",
+            "--detrend",
+            "none",
+        ],
+    );
+    assert!(ok, "{err}");
+    assert!(stdout.contains("1 frequencies, 2000 segments"), "{stdout}");
+    assert!(err.contains("note: Bode figure skipped"), "{err}");
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["status"], "complete");
+    assert_eq!(m["notes"].as_array().unwrap().len(), 2);
+    assert!(!out.join("bode.png").exists());
+    // One-sample segments: H1 = Σ x y / Σ x², exactly the least-squares gain.
+    let ts = load(&csv).unwrap();
+    let (x, y) = (ts.column("x").unwrap(), ts.column("y").unwrap());
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| a * b).sum();
+    let sxx: f64 = x.iter().map(|a| a * a).sum();
+    let (_, g) = frfsweep::output::npy::read_f64(&out.join("h1_gain_y.npy")).unwrap();
+    assert!(
+        (g[0] - sxy / sxx).abs() <= 1e-12 * g[0],
+        "{} vs {}",
+        g[0],
+        sxy / sxx
+    );
+}
+
+#[test]
+fn estimate_refuses_a_used_out_and_overwrite_replaces_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = measured(dir.path());
+    let out = dir.path().join("e");
+    let two = [
+        "--output-column",
+        "y",
+        "--output-column",
+        "a_b",
+        "--segment-length",
+        "200",
+    ];
+    let (ok, _, err) = estimate(&csv, &out, &two);
+    assert!(ok, "{err}");
+    let first = entries(&out);
+    assert!(
+        first.contains(&"h1_gain_a_b.npy".to_string()) && first.contains(&"bode.png".to_string())
+    );
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let mut listed: Vec<String> = m["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap().to_string())
+        .collect();
+    listed.push("manifest.json".into());
+    listed.sort();
+    assert_eq!(listed, first, "the manifest lists every file");
+
+    let one = [
+        "--output-column",
+        "y",
+        "--segment-length",
+        "100",
+        "--formats",
+        "none",
+    ];
+    let (ok, _, err) = estimate(&csv, &out, &one);
+    assert!(
+        !ok && err.contains("already holds a previous estimate") && err.contains("--overwrite"),
+        "{err}"
+    );
+    assert_eq!(entries(&out), first, "a refused run changes nothing");
+
+    let mut over = one.to_vec();
+    over.push("--overwrite");
+    let (ok, _, err) = estimate(&csv, &out, &over);
+    assert!(ok, "{err}");
+    assert_eq!(
+        entries(&out),
+        [
+            "coherence_y.npy",
+            "estimate.csv",
+            "frequency.npy",
+            "h1_gain_y.npy",
+            "h1_phase_y.npy",
+            "h2_gain_y.npy",
+            "manifest.json"
+        ],
+        "the previous run's files are gone"
+    );
+    let (_, f) = frfsweep::output::npy::read_f64(&out.join("frequency.npy")).unwrap();
+    assert_eq!(f.len(), 51);
+
+    // A file an estimate does not write: refused even with --overwrite, and kept.
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let (ok, _, err) = estimate(&csv, &out, &over);
+    assert!(!ok && err.contains("notes.txt"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    assert!(out.join("manifest.json").exists());
+}
+
+#[test]
+fn estimate_refuses_conflicting_options() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = measured(dir.path());
+    let out = dir.path().join("e");
+    for (extra, msg) in [
+        (
+            &["--preset", "tfestimate", "--resolution", "0.5"][..],
+            "--resolution: cannot be combined with preset tfestimate",
+        ),
+        (
+            &["--overlap", "0.5", "--noverlap", "10"][..],
+            "cannot be used with",
+        ),
+        (
+            &["--segment-length", "100", "--noverlap", "100"][..],
+            "--noverlap: noverlap = 100 must be less than nperseg = 100",
+        ),
+        (&["--window", "kaiser"][..], "unknown window \"kaiser\""),
+        (&["--preset", "welch"][..], "unknown preset \"welch\""),
+        (
+            &["--formats", "pdf"][..],
+            "--formats: unknown format \"pdf\"",
+        ),
+    ] {
+        let mut a = vec!["--output-column", "y"];
+        a.extend_from_slice(extra);
+        let (ok, _, err) = estimate(&csv, &out, &a);
+        assert!(!ok && err.contains(msg), "{extra:?}: {err}");
+        assert!(entries(&out).is_empty());
+    }
+}

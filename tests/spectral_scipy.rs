@@ -673,3 +673,291 @@ fn h1_of_known_system_and_gain_phase() {
     let db = spectral::gain_db(&frf.h1);
     assert!((db[10] - 20.0 * 0.5f64.log10()).abs() < 1e-10);
 }
+
+// ------------------------------------------------------------ the estimate command
+
+fn estimate_fixture() -> &'static Value {
+    static DATA: OnceLock<Value> = OnceLock::new();
+    DATA.get_or_init(|| {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/fixtures/spectral/estimate_ref.json"
+        );
+        serde_json::from_str(&std::fs::read_to_string(path).expect("fixture file"))
+            .expect("fixture JSON")
+    })
+}
+
+const SIGNALS_NPY: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/fixtures/spectral/estimate_signals.npy"
+);
+
+/// The fixture's signals as a CSV file with named columns (written with Rust's shortest
+/// round-trip formatting, so it reads back to the same bits).
+fn signals_csv(dir: &std::path::Path) -> std::path::PathBuf {
+    let ts = frfsweep::io::load(SIGNALS_NPY).unwrap();
+    let names: Vec<String> = estimate_fixture()["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect();
+    let p = dir.join("signals.csv");
+    frfsweep::io::write_csv_atomic(&p, &names, ts.columns()).unwrap();
+    p
+}
+
+/// `frfsweep estimate` with each case's flags, the written arrays against scipy.
+///
+/// Norm: per bin `|ours - scipy| / max(|scipy|, 1e-6 max_bins |scipy|)` (as `err` above), on
+/// the complex H1 rebuilt from `h1_gain` and `h1_phase`, on `h2_gain` and on `coherence`; bins
+/// NaN in scipy must be NaN in ours; for the columns far from zero with a detrend the
+/// reference is scipy's estimate of exactly detrended segments (rational arithmetic), since
+/// scipy's own detrend is up to 3.7e-9 off it there; a bin where scipy's Pxx or Pyy is below 1e-20 of its
+/// maximum (rounding noise: at most one, the DC bin of a constant-detrended boxcar segment) is
+/// not compared. Required: every case within 1e-9. The resolved options
+/// in the manifest must equal the ones the fixture derives from the flags.
+#[test]
+fn estimate_command_matches_scipy_in_every_case() {
+    let fx = estimate_fixture();
+    let dir = tempfile::tempdir().unwrap();
+    let csv = signals_csv(dir.path());
+    let columns: Vec<&str> = fx["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    let fs = fx["fs"].as_f64().unwrap().to_string();
+    let cases = fx["cases"].as_array().unwrap();
+    assert!(cases.len() >= 40, "{} cases", cases.len());
+    let mut worst: (f64, String) = (0.0, String::new());
+    for (i, c) in cases.iter().enumerate() {
+        let name = c["name"].as_str().unwrap();
+        let is_csv = c["fmt"] == "csv";
+        let col = |n: &str| -> String {
+            if is_csv {
+                n.to_string()
+            } else {
+                columns.iter().position(|c| *c == n).unwrap().to_string()
+            }
+        };
+        let out = dir.path().join(format!("case{i}"));
+        let mut args: Vec<String> = vec![
+            "estimate".into(),
+            "--input".into(),
+            if is_csv {
+                csv.display().to_string()
+            } else {
+                SIGNALS_NPY.into()
+            },
+            "--input-column".into(),
+            col(c["x"].as_str().unwrap()),
+            "--out".into(),
+            out.display().to_string(),
+            "--formats".into(),
+            "none".into(),
+        ];
+        let ys: Vec<&str> = c["y"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
+        for y in &ys {
+            args.push("--output-column".into());
+            args.push(col(y));
+        }
+        let mut has_fs = false;
+        for a in c["args"].as_array().unwrap() {
+            let k = a[0].as_str().unwrap();
+            has_fs |= k == "--fs";
+            args.push(k.into());
+            if let Some(v) = a[1].as_str() {
+                args.push(v.into());
+            }
+        }
+        if !has_fs {
+            args.push("--fs".into());
+            args.push(fs.clone());
+        }
+        let r = std::process::Command::new(env!("CARGO_BIN_EXE_frfsweep"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(
+            r.status.success(),
+            "{name}: {args:?}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+        let m: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap())
+                .unwrap();
+        assert_eq!(m["status"], "complete");
+        let want = &c["resolved"];
+        let w = &m["welch"];
+        for k in ["nperseg", "noverlap", "nfft", "n_segments"] {
+            assert_eq!(w[k], want[k], "{name}: {k}");
+        }
+        assert_eq!(w["window"], want["window"], "{name}: window");
+        let sym = if want["sym"].as_bool().unwrap() {
+            "symmetric"
+        } else {
+            "periodic"
+        };
+        assert_eq!(w["symmetry"], sym, "{name}: symmetry");
+        assert_eq!(w["detrend"], want["detrend"], "{name}: detrend");
+        let read = |f: String| frfsweep::output::npy::read_f64(&out.join(f)).unwrap().1;
+        let freqs = read("frequency.npy".into());
+        let ref_f = vf(&c["freqs"]);
+        assert_eq!(freqs.len(), ref_f.len(), "{name}");
+        for (a, b) in freqs.iter().zip(&ref_f) {
+            assert!(
+                (a - b).abs() <= 1e-15 * b.abs().max(1.0),
+                "{name}: f {a} {b}"
+            );
+        }
+        for (k, o) in c["outputs"].as_array().unwrap().iter().enumerate() {
+            let stem = if is_csv {
+                ys[k].to_string()
+            } else {
+                col(ys[k])
+            };
+            let g = read(format!("h1_gain_{stem}.npy"));
+            let p = read(format!("h1_phase_{stem}.npy"));
+            let h1: Vec<Complex64> = g
+                .iter()
+                .zip(&p)
+                .map(|(g, p)| Complex64::from_polar(*g, *p))
+                .collect();
+            // Bins where scipy's Pxx or Pyy is rounding noise (below 1e-20 of its maximum: the
+            // DC bin of a constant-detrended boxcar segment) hold noise / noise: not compared.
+            let (pxx, pyy) = (vf(&c["pxx"]), vf(&o["pyy"]));
+            let max = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(*x));
+            let (mx, my) = (max(&pxx), max(&pyy));
+            let keep: Vec<bool> = pxx
+                .iter()
+                .zip(&pyy)
+                .map(|(a, b)| *a > 1e-20 * mx && *b > 1e-20 * my)
+                .collect();
+            let dropped = keep.iter().filter(|k| !**k).count();
+            assert!(dropped <= 1, "{name}: {dropped} noise bins");
+            let pick_c = |v: &[Complex64]| -> Vec<Complex64> {
+                v.iter().zip(&keep).filter(|p| *p.1).map(|p| *p.0).collect()
+            };
+            let pick = |v: &[f64]| -> Vec<f64> {
+                v.iter().zip(&keep).filter(|p| *p.1).map(|p| *p.0).collect()
+            };
+            // Far from zero (the offset columns, with a detrend) the reference is the
+            // estimate of exactly detrended segments: scipy's own detrend is off by up to
+            // 3.7e-9 there (recorded by the fixture; ours against scipy is printed).
+            let exact = o.get("exact");
+            let r = exact.unwrap_or(o);
+            if exact.is_some() {
+                let h1s: Vec<Complex64> = vc(&o["h1"]);
+                eprintln!(
+                    "{name} {}: ours vs scipy {:.2e}, scipy vs exact detrend {:.2e}",
+                    ys[k],
+                    err_nan(&pick_c(&h1), &pick_c(&h1s)),
+                    o["scipy_vs_exact_h1"].as_f64().unwrap()
+                );
+            }
+            let o = r;
+            let want_h1 = vc(&o["h1"]);
+            let checks = [
+                ("h1", err_nan(&pick_c(&h1), &pick_c(&want_h1))),
+                (
+                    "h2_gain",
+                    err_nan_r(
+                        &pick(&read(format!("h2_gain_{stem}.npy"))),
+                        &pick(&vf(&o["h2_gain"])),
+                    ),
+                ),
+                (
+                    "coherence",
+                    err_nan_r(
+                        &pick(&read(format!("coherence_{stem}.npy"))),
+                        &pick(&vf(&o["coherence"])),
+                    ),
+                ),
+            ];
+            for (q, e) in checks {
+                assert!(e <= 1e-9, "{name} {} {q}: {e:e}", ys[k]);
+                if e > worst.0 {
+                    worst = (e, format!("{name} {} {q}", ys[k]));
+                }
+            }
+        }
+    }
+    eprintln!(
+        "estimate vs scipy, {} cases: worst {:.2e} ({})",
+        cases.len(),
+        worst.0,
+        worst.1
+    );
+}
+
+/// [`err_c`] where NaN bins of the reference must be NaN in ours (and are skipped).
+fn err_nan(ours: &[Complex64], theirs: &[Complex64]) -> f64 {
+    assert_eq!(ours.len(), theirs.len());
+    let bad = |v: &Complex64| !(v.re.is_finite() && v.im.is_finite());
+    for (a, b) in ours.iter().zip(theirs) {
+        assert_eq!(bad(a), bad(b), "non-finite bins differ: {a} vs {b}");
+    }
+    let keep = |v: &[Complex64]| v.iter().filter(|c| !bad(c)).copied().collect::<Vec<_>>();
+    let (a, b) = (keep(ours), keep(theirs));
+    if b.is_empty() {
+        return 0.0;
+    }
+    err_c(&a, &b)
+}
+
+fn err_nan_r(ours: &[f64], theirs: &[f64]) -> f64 {
+    let c = |v: &[f64]| {
+        v.iter()
+            .map(|&r| Complex64::new(r, 0.0))
+            .collect::<Vec<_>>()
+    };
+    err_nan(&c(ours), &c(theirs))
+}
+
+/// The detrend of segments far from zero (offset 1e5 times the noise, and a ramp on it)
+/// against the exactly detrended segment (rational arithmetic in the fixture script):
+/// within 1e-14 of the largest residual. A one-pass mean is off by ~1e-10 here, scipy by up
+/// to 2e-11 (printed).
+#[test]
+fn detrend_is_exact_at_large_offsets() {
+    for d in estimate_fixture()["detrend_exact"].as_array().unwrap() {
+        let kind = match d["kind"].as_str().unwrap() {
+            "constant" => Detrend::Constant,
+            _ => Detrend::Linear,
+        };
+        // The input from the .npy (exact bits: JSON numbers may parse 1 ulp off).
+        let ts = frfsweep::io::load(SIGNALS_NPY).unwrap();
+        let col = estimate_fixture()["columns"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .position(|c| *c == d["column"])
+            .unwrap();
+        let rows = |i: usize| d["rows"][i].as_u64().unwrap() as usize;
+        let mut ours = ts.columns()[col][rows(0)..rows(1)].to_vec();
+        detrend_in_place(&mut ours, kind);
+        let exact = vf(&d["exact"]);
+        let scale = exact.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let e = ours
+            .iter()
+            .zip(&exact)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            / scale;
+        eprintln!(
+            "detrend {} of {}: ours {e:.2e}, scipy {:.2e} (max |error| / max |residual|)",
+            d["kind"],
+            d["column"],
+            d["scipy_error"].as_f64().unwrap()
+        );
+        assert!(e <= 1e-14, "{} {}: {e:e}", d["column"], d["kind"]);
+    }
+}
