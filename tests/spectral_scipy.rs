@@ -733,6 +733,8 @@ fn estimate_command_matches_scipy_in_every_case() {
     let cases = fx["cases"].as_array().unwrap();
     assert!(cases.len() >= 40, "{} cases", cases.len());
     let mut worst: (f64, String) = (0.0, String::new());
+    // Every case is run; the failures are collected and reported together.
+    let mut failures: Vec<String> = Vec::new();
     for (i, c) in cases.iter().enumerate() {
         let name = c["name"].as_str().unwrap();
         let is_csv = c["fmt"] == "csv";
@@ -797,21 +799,40 @@ fn estimate_command_matches_scipy_in_every_case() {
         assert_eq!(m["status"], "complete");
         let want = &c["resolved"];
         let w = &m["welch"];
-        for k in ["nperseg", "noverlap", "nfft", "n_segments"] {
-            assert_eq!(w[k], want[k], "{name}: {k}");
+        for k in [
+            "nperseg",
+            "noverlap",
+            "nfft",
+            "n_segments",
+            "window",
+            "detrend",
+        ] {
+            if w[k] != want[k] {
+                failures.push(format!("{name}: {k} {} instead of {}", w[k], want[k]));
+            }
         }
-        assert_eq!(w["window"], want["window"], "{name}: window");
         let sym = if want["sym"].as_bool().unwrap() {
             "symmetric"
         } else {
             "periodic"
         };
-        assert_eq!(w["symmetry"], sym, "{name}: symmetry");
-        assert_eq!(w["detrend"], want["detrend"], "{name}: detrend");
+        if w["symmetry"] != sym {
+            failures.push(format!(
+                "{name}: symmetry {} instead of {sym}",
+                w["symmetry"]
+            ));
+        }
         let read = |f: String| frfsweep::output::npy::read_f64(&out.join(f)).unwrap().1;
         let freqs = read("frequency.npy".into());
         let ref_f = vf(&c["freqs"]);
-        assert_eq!(freqs.len(), ref_f.len(), "{name}");
+        if freqs.len() != ref_f.len() {
+            failures.push(format!(
+                "{name}: {} bins instead of {}",
+                freqs.len(),
+                ref_f.len()
+            ));
+            continue;
+        }
         for (a, b) in freqs.iter().zip(&ref_f) {
             assert!(
                 (a - b).abs() <= 1e-15 * b.abs().max(1.0),
@@ -883,13 +904,16 @@ fn estimate_command_matches_scipy_in_every_case() {
                 ),
             ];
             for (q, e) in checks {
-                assert!(e <= 1e-9, "{name} {} {q}: {e:e}", ys[k]);
+                if e.is_nan() || e > 1e-9 {
+                    failures.push(format!("{name} {} {q}: {e:e}", ys[k]));
+                }
                 if e > worst.0 {
                     worst = (e, format!("{name} {} {q}", ys[k]));
                 }
             }
         }
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
     eprintln!(
         "estimate vs scipy, {} cases: worst {:.2e} ({})",
         cases.len(),
