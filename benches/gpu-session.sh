@@ -22,7 +22,7 @@
 # Time budget: BUDGET_S (default 450 s; QUICK 240 s) for everything. Before each run the time it
 # would take is predicted from the same map and engine at the size before (linear in variants);
 # a run that would not fit in what is left, less CUDA_RESERVE_S (default 60 s, kept for the
-# CUDA peer), is skipped and recorded "skipped: time budget"; a run that overruns anyway is killed
+# CUDA peer when CuPy imports, else 0), is skipped and recorded "skipped: time budget"; a run that overruns anyway is killed
 # (`timeout`) at the budget. The CPU engine runs only up to CPU_MAX_VARIANTS (default 262,144;
 # the 1M GPU runs then have no CPU reference and say so). Sizes go smallest first, both maps at
 # each size, so a tight budget cuts the largest sizes of both.
@@ -101,6 +101,10 @@ HAVE_TIMEOUT=0; command -v timeout >/dev/null 2>&1 && HAVE_TIMEOUT=1
 NPROC="$(nproc 2>/dev/null || getconf _NPROCESSORS_ONLN)"
 CPU_MODEL="$(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | sed 's/.*: //')"
 FAILURES=()
+# The CUDA peer: decided once, so its reserve is kept only when it will run.
+HAVE_CUPY=0
+if [ "${NO_CUDA:-0}" != 1 ] && command -v python3 >/dev/null 2>&1 && python3 -c "import cupy" >/dev/null 2>&1; then HAVE_CUPY=1; fi
+[ "$HAVE_CUPY" = 1 ] && CUDA_RESERVE_S="${CUDA_RESERVE_S:-60}" || CUDA_RESERVE_S=0
 
 elapsed() { calc "$(now) - $START"; }
 say() { echo "gpu-session [$(printf '%6.1f' "$(elapsed)") s] $*"; }
@@ -194,7 +198,7 @@ run_one() {
         echo "+ ${cmd[*]}" >"$log"
         local t0 t1
         t0="$(now)"
-        "${cmd[@]}" >>"$log" 2>&1
+        "${cmd[@]}" >>"$log" 2>&1 </dev/null
         rc=$?
         t1="$(now)"
         wall="$(calc "$t1 - $t0")"
@@ -295,7 +299,7 @@ if [ "${NO_CUDA:-0}" = 1 ]; then
     CUDA_JSON='{"status": "skipped: NO_CUDA=1"}'
 elif ! command -v python3 >/dev/null 2>&1; then
     CUDA_JSON='{"status": "skipped: no python3"}'
-elif ! python3 -c "import cupy" >/dev/null 2>&1; then
+elif [ "$HAVE_CUPY" = 0 ]; then
     CUDA_JSON='{"status": "skipped: cupy not importable"}'
 elif [ -z "$FIRST_BILINEAR_CPU" ]; then
     CUDA_JSON='{"status": "skipped: no CPU run of the bilinear map to check against"}'
