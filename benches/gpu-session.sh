@@ -149,7 +149,8 @@ scale_map() {
             END { if (a != 1 || f != 1 || fm != 1 || (win != "" && w != 2)) { print "scale_map: axis/window/formats line not found exactly once" > "/dev/stderr"; exit 3 } }
         ' "$src"
     } >"$dst" || return 1
-    "$BIN" check "$dst" >"$dst.check" 2>&1 || { cat "$dst.check" >&2; return 1; }
+    # No `frfsweep check` here: the run validates the file itself, and at 1M variants check
+    # alone takes 10-14 s and 0.7-1 GB (2-core VM), which the budget is better spent on.
     echo "$dst"
 }
 
