@@ -1,5 +1,5 @@
 // f32 elementary functions written with + and * only (plus one division in tanh), so that every
-// GPU computes the same values and the CPU mirror (src/engine/mirror_f32.rs) reproduces them op
+// GPU computes the same values and the CPU mirror (src/gpu/mirror.rs) reproduces them op
 // for op. WGSL's own sin/cos only promise 2^-11 absolute error; these are within ~1 ulp.
 
 // 2π (rad).

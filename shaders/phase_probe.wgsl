@@ -1,16 +1,9 @@
 // Test kernel: advances chirp phases by whole dispatches of half steps and reports the angle the
 // road kernel would use, so the host can check the exact-phase scheme against f64 over a 600 s
-// run. Concatenated after fmath.wgsl and phase.wgsl.
+// run. Concatenated after the generated prelude (ProbeConfig), fmath.wgsl and phase.wgsl.
 //
 // Per invocation, 11 words: the phase (hi, lo, d2, d1, d0), dd (dd2, dd1, dd0), then the outputs
 // angle (rad, f32 bits, in [-π, π)), sin and cos.
-
-struct ProbeConfig {
-    half_steps: u32,
-    count: u32,
-    pad0: u32,
-    pad1: u32,
-}
 
 @group(0) @binding(0) var<uniform> cfg: ProbeConfig;
 @group(0) @binding(1) var<storage, read_write> probe: array<u32>;

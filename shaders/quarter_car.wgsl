@@ -1,175 +1,29 @@
 // The quarter car about static equilibrium (src/model/quarter_car.rs), integrated with fixed-step
 // RK4 (src/engine/rk4.rs), one invocation per variant, a chunk of steps per dispatch.
-// Concatenated after fmath.wgsl and phase.wgsl; the host replaces the HARMONICS line.
+// Concatenated after the generated prelude (src/gpu/layout.rs wgsl_prelude: the constants and
+// structs shared with the host, and src/gpu/pipeline.rs KernelSpec: the batch's specialisation,
+// HARMONICS, ANY_FLAGS, ALL_FLAGS, DAMPER_KINDS, SEGMENTS, TAPER, WORKGROUP), fmath.wgsl and
+// phase.wgsl.
 //
 // State y = [z_M (m), ż_M (m/s), z_m (m), ż_m (m/s), F_v (N), u (1)];
 //     M z̈_M = ΔF_s(z_m - z_M) + F_d,    m z̈_m = ΔF_t - ΔF_s - F_d,
 //     F_d = F_v + F_c tanh(v / v_ε),    dF_v/dt = (F_s(v, u) - F_v) / τ (hysteresis),
 //     du/dt = (u_cmd - u) / τ_r (adjustable damper),    ΔF_t = max(k_t Δz + c_t Δż, -W) (lift-off).
-// Every output sample feeds per-chunk partial sums (statistics and the first-harmonic
-// projections), which the host adds in f64; histograms count on the device.
-// Struct layouts must match src/gpu/layout.rs (a unit test checks every offset).
+// Every output sample feeds the dispatch's f32 partial sums (statistics and the first-harmonic
+// projections); at the end of the dispatch they are folded into the batch's accumulator on the
+// device (compensated two-sum pairs), which the host reads once per batch; histograms count on
+// the device. Every loop whose bound comes from the data checks that it ran to its bound: a
+// driver that ends loops early (llvmpipe after 65,535 iterations) leaves STATUS_CUT, never a
+// silently shortened sum.
+// The structs Chunk, Params, Segment, Harmonic and State are generated from src/gpu/layout.rs.
 
-// Harmonics K of the least-squares fit (replaced by the host: the batch's largest K).
-const HARMONICS: u32 = 5u;
-// Features some variant of the batch uses (replaced by the host, see pipeline.rs KernelSpec):
-// OR of the feature flags, damper kinds present (bit kind >> 1), most segments of a variant,
-// whether any segment tapers. Code for an absent feature is removed when the kernel compiles.
-const ANY_FLAGS: u32 = 0xffffffffu;
-// AND of the feature flags: features every variant of the batch uses (their tests fold away).
-const ALL_FLAGS: u32 = 0u;
-const DAMPER_KINDS: u32 = 15u;
-const SEGMENTS: u32 = 4u;
-const TAPER: bool = true;
 // Basis functions of the fit: 1, cos kθ, sin kθ for k = 1..K.
 const NB: u32 = 2u * HARMONICS + 1u;
-// Channels of the fit on the device: road z_r, z_M, z_m, z̈_M, z̈_m, deflection, ΔF_t, F_d.
-const CH: u32 = 8u;
-const WORKGROUP: u32 = 64u;
-const MAX_SEGMENTS: u32 = 4u;
-// Words per segment phase state (Phase).
-const SEG_WORDS: u32 = 5u;
-// Accumulator words before the projections: steps, status, samples, lifted, bump, 7 × 4 stats.
-const ACC_HEAD: u32 = 33u;
-// Recorded words per sample: the 8 channels and the contact flags.
-const REC_WORDS: u32 = 9u;
-// Divergence limits (m, m/s), as in src/engine/cpu.rs.
-const RUNAWAY_DISPLACEMENT: f32 = 10.0;
-const RUNAWAY_VELOCITY: f32 = 1000.0;
-
-const F_SPRING_TABLE: u32 = 1u;
-const F_DAMPER_MASK: u32 = 6u;
-const DAMPER_LINEAR: u32 = 0u;
-const DAMPER_BILINEAR: u32 = 2u;
-const DAMPER_TABLE: u32 = 4u;
-const DAMPER_ADJUSTABLE: u32 = 6u;
-const F_HYSTERESIS: u32 = 8u;
-const F_FRICTION: u32 = 16u;
-const F_CONTROL: u32 = 32u;
-const F_LIFT_OFF: u32 = 64u;
-const F_HARMONIC: u32 = 128u;
-const F_HISTOGRAM: u32 = 256u;
-const F_RECORD: u32 = 512u;
-
-// Per-dispatch settings.
-struct Chunk {
-    // Last step (exclusive) of this chunk.
-    step_end: u32,
-    // 1 on the first chunk of a batch: initialise the state.
-    first: u32,
-    // Variants in the batch.
-    n_variants: u32,
-    // Workgroups along x (2-D dispatch beyond the per-dimension limit).
-    groups_x: u32,
-    // Words per variant in `acc`.
-    acc_stride: u32,
-    // Words per variant in `hist`.
-    hist_stride: u32,
-    // Samples per recorded variant in `rec`.
-    rec_capacity: u32,
-    pad: u32,
-}
-
-// Per-variant parameters (SI units; see layout.rs for each field).
-struct Params {
-    inv_sprung_mass: f32,
-    inv_unsprung_mass: f32,
-    wheel_load: f32,
-    flags: u32,
-    spring_rate: f32,
-    spring_offset: f32,
-    spring_table: u32,
-    spring_table_len: u32,
-    bump_gap: f32,
-    bump_stiffness: f32,
-    bump_progression: f32,
-    hard_compression: f32,
-    hard_stiffness: f32,
-    rebound_compression: f32,
-    rebound_stiffness: f32,
-    damper_c_low: f32,
-    damper_c_high: f32,
-    damper_v_knee: f32,
-    damper_table: u32,
-    damper_table_len: u32,
-    firm_table: u32,
-    firm_table_len: u32,
-    inv_hysteresis_time: f32,
-    friction_force: f32,
-    inv_friction_velocity: f32,
-    control_initial: f32,
-    control_command: f32,
-    control_half_step: u32,
-    inv_response_time: f32,
-    tire_stiffness: f32,
-    tire_damping: f32,
-    h: f32,
-    half_h: f32,
-    sixth_h: f32,
-    steps: u32,
-    segment_first: u32,
-    segment_count: u32,
-    harmonic_first: u32,
-    harmonic_count: u32,
-    sample_start: u32,
-    decimation: u32,
-    fit_inc_hi: u32,
-    fit_inc_lo: u32,
-    hist_bins: u32,
-    hist_lo: f32,
-    hist_hi: f32,
-    hist_scale: f32,
-    record_slot: u32,
-}
-
-// One chirp segment or sine of the road input.
-struct Segment {
-    amplitude: f32,
-    start_frequency: f32,
-    rate: f32,
-    tau_start: f32,
-    duration: f32,
-    taper: f32,
-    taper_turns: f32,
-    taper_slope: f32,
-    j_start: u32,
-    j_end: u32,
-    phase_hi: u32,
-    phase_lo: u32,
-    d2: u32,
-    d1: u32,
-    d0: u32,
-    dd2: u32,
-    dd1: u32,
-    dd0: u32,
-    tau_end: f32,
-    pad1: u32,
-}
-
-// One harmonic of a random road (constant frequency).
-struct Harmonic {
-    amplitude: f32,
-    amp_velocity: f32,
-    inc_hi: u32,
-    inc_lo: u32,
-    phase_hi: u32,
-    phase_lo: u32,
-}
-
-// Integration state kept on the device between chunks.
-struct State {
-    zs: f32,
-    vs: f32,
-    zu: f32,
-    vu: f32,
-    fh: f32,
-    u: f32,
-    road_z: f32,
-    road_v: f32,
-    steps_done: u32,
-    status: u32,
-    seg: array<u32, 20>,
-}
+// Every variant's road is one sine for the whole run: the road advances by rotation, re-anchored
+// from the exact integer phase every SINE_ANCHOR_STEPS steps.
+const SINE_ROAD: bool = (ALL_FLAGS & F_SINE_ROAD) != 0u;
+// Some variant's road has random-road harmonics.
+const ROAD_HARMONICS: bool = (ANY_FLAGS & F_ROAD_HARMONICS) != 0u;
 
 struct Y {
     zs: f32,
@@ -208,6 +62,8 @@ var<private> st_max: array<f32, 7>;
 var<private> st_sum: array<f32, 7>;
 var<private> st_sq: array<f32, 7>;
 var<private> proj: array<f32, NB * CH>;
+// Set when a loop ended before its bound (the driver cut it short).
+var<private> cut: bool;
 
 // Whether this variant uses feature f (constant false when no variant of the batch does).
 fn has(f: u32) -> bool {
@@ -257,15 +113,19 @@ fn table_eval(first: u32, len: u32, x: f32) -> f32 {
 // Absent stops have zero stiffness and a gap out of reach.
 fn spring_force(x: f32) -> f32 {
     var f: f32;
-    if has(F_SPRING_TABLE) {
+    if has(F_SPRING_TABLE) && SPRING_UNIFORM {
+        f = spring_uniform(x);
+    } else if has(F_SPRING_TABLE) {
         f = table_eval(P.spring_table, P.spring_table_len, x);
     } else {
         f = P.spring_rate * x;
     }
-    let d = max(x - P.bump_gap, 0.0);
-    f = f + d * (P.bump_stiffness + P.bump_progression * d * d);
-    f = f + P.hard_stiffness * max(x - P.hard_compression, 0.0);
-    f = f - P.rebound_stiffness * max(P.rebound_compression - x, 0.0);
+    if has(F_STOPS) {
+        let d = max(x - P.bump_gap, 0.0);
+        f = f + d * (P.bump_stiffness + P.bump_progression * d * d);
+        f = f + P.hard_stiffness * max(x - P.hard_compression, 0.0);
+        f = f - P.rebound_stiffness * max(P.rebound_compression - x, 0.0);
+    }
     return f - P.spring_offset;
 }
 
@@ -280,6 +140,10 @@ fn damper_static(v: f32, u: f32) -> f32 {
     }
     if !damper_kind_present(DAMPER_TABLE) && !damper_kind_present(DAMPER_ADJUSTABLE) {
         return 0.0;
+    }
+    if DAMPER_UNIFORM {
+        // every variant has this one table damper (pipeline.rs: hinge constants)
+        return damper_uniform(v);
     }
     let fs = table_eval(P.damper_table, P.damper_table_len, v);
     if !damper_kind_present(DAMPER_ADJUSTABLE) || damper_is(DAMPER_TABLE) {
@@ -335,8 +199,17 @@ fn deriv(j: u32, y: Y, road: vec2<f32>) -> Y {
     return d;
 }
 
+// y + a k; the lag and blend states only where a variant of the batch has them (else their
+// derivative is 0 and they keep their value).
 fn axpy(y: Y, a: f32, k: Y) -> Y {
-    return Y(y.zs + a * k.zs, y.vs + a * k.vs, y.zu + a * k.zu, y.vu + a * k.vu, y.fh + a * k.fh, y.u + a * k.u);
+    var r = Y(y.zs + a * k.zs, y.vs + a * k.vs, y.zu + a * k.zu, y.vu + a * k.vu, y.fh, y.u);
+    if has(F_HYSTERESIS) {
+        r.fh = y.fh + a * k.fh;
+    }
+    if has(F_CONTROL) {
+        r.u = y.u + a * k.u;
+    }
+    return r;
 }
 
 // One classical RK4 step of h from half step j; roads at j, j + 1, j + 2.
@@ -346,14 +219,21 @@ fn rk4(j: u32, y: Y, r0: vec2<f32>, r1: vec2<f32>, r2: vec2<f32>) -> Y {
     let k3 = deriv(j + 1u, axpy(y, P.half_h, k2), r1);
     let k4 = deriv(j + 2u, axpy(y, P.h, k3), r2);
     let s = P.sixth_h;
-    return Y(
+    var r = Y(
         y.zs + s * (k1.zs + 2.0 * (k2.zs + k3.zs) + k4.zs),
         y.vs + s * (k1.vs + 2.0 * (k2.vs + k3.vs) + k4.vs),
         y.zu + s * (k1.zu + 2.0 * (k2.zu + k3.zu) + k4.zu),
         y.vu + s * (k1.vu + 2.0 * (k2.vu + k3.vu) + k4.vu),
-        y.fh + s * (k1.fh + 2.0 * (k2.fh + k3.fh) + k4.fh),
-        y.u + s * (k1.u + 2.0 * (k2.u + k3.u) + k4.u),
+        y.fh,
+        y.u,
     );
+    if has(F_HYSTERESIS) {
+        r.fh = y.fh + s * (k1.fh + 2.0 * (k2.fh + k3.fh) + k4.fh);
+    }
+    if has(F_CONTROL) {
+        r.u = y.u + s * (k1.u + 2.0 * (k2.u + k3.u) + k4.u);
+    }
+    return r;
 }
 
 fn healthy(y: Y) -> bool {
@@ -403,15 +283,37 @@ fn seg_road(j: u32, sg: Segment, ph: Phase, zv: vec2<f32>) -> vec2<f32> {
 
 // Adds the random-road harmonics Σ A_i sin θ_i, Σ A_i ω_i cos θ_i at half step j to zv.
 fn harmonics_road(j: u32, zv: vec2<f32>) -> vec2<f32> {
+    if !ROAD_HARMONICS {
+        return zv;
+    }
     var z = zv.x;
     var v = zv.y;
-    for (var i = 0u; i < P.harmonic_count; i++) {
+    var i = 0u;
+    for (; i < P.harmonic_count; i++) {
         let hm = road_harmonics[P.harmonic_first + i];
         let sc = sincos_turns(phase_at(j, hm.inc_hi, hm.inc_lo, hm.phase_hi, hm.phase_lo));
         z = z + hm.amplitude * sc.x;
         v = v + hm.amp_velocity * sc.y;
     }
+    if i < P.harmonic_count {
+        cut = true;
+    }
     return vec2<f32>(z, v);
+}
+
+// (sin φ, cos φ) of the sine road sg at half step j, from the exact integer phase.
+fn sine_anchor(j: u32, sg: Segment) -> vec2<f32> {
+    return sincos_turns(phase_at(j, sg.d2, sg.d1, sg.phase_hi, sg.phase_lo));
+}
+
+// (sin, cos) one half step on: the rotation by the segment's increment.
+fn sine_rotate(sc: vec2<f32>, sg: Segment) -> vec2<f32> {
+    return vec2<f32>(sc.x * sg.rot_cos + sc.y * sg.rot_sin, sc.y * sg.rot_cos - sc.x * sg.rot_sin);
+}
+
+// The sine road (z_r, ż_r) = (A sin φ, A 2π f cos φ) at (sin φ, cos φ) = sc.
+fn sine_road(sc: vec2<f32>, sg: Segment) -> vec2<f32> {
+    return vec2<f32>(sg.amplitude * sc.x, sg.amplitude * ((TAU * sg.start_frequency) * sc.y));
 }
 
 // ---- observers ----
@@ -509,7 +411,7 @@ fn save_phase(st: ptr<function, State>, i: u32, ph: Phase) {
 
 // ---- kernel ----
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(WORKGROUP)
 fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) li: u32) {
     let v = (wg.y * chunk.groups_x + wg.x) * WORKGROUP + li;
     if v >= chunk.n_variants {
@@ -541,6 +443,7 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     n_samples = 0u;
     n_lifted = 0u;
     n_bump = 0u;
+    cut = false;
     for (var c = 0u; c < 7u; c++) {
         st_min[c] = 3.0e38;
         st_max[c] = -3.0e38;
@@ -562,7 +465,23 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     }
     var y = Y(st.zs, st.vs, st.zu, st.vu, st.fh, st.u);
     var road = vec2<f32>(st.road_z, st.road_v);
-    if chunk.first != 0u {
+    var n = st.steps_done;
+    var status = st.status;
+    // the sine road's (sin φ, cos φ) at the step's start
+    // (at the run's start, then carried in the state, so that the road does not depend on how
+    // the run is cut into dispatches)
+    var sc = vec2<f32>(0.0, 1.0);
+    if SINE_ROAD && chunk.first != 0u {
+        sc = sine_anchor(0u, g0);
+    } else if SINE_ROAD {
+        sc = vec2<f32>(bitcast<f32>(st.seg[0]), bitcast<f32>(st.seg[1]));
+    }
+    if chunk.first != 0u && SINE_ROAD {
+        road = sine_road(sc, g0);
+        if P.sample_start == 0u {
+            observe(0u, y, road);
+        }
+    } else if chunk.first != 0u {
         var zv = vec2<f32>(0.0, 0.0);
         if SEGMENTS > 0u && nseg > 0u { zv = seg_road(0u, g0, h0, zv); }
         if SEGMENTS > 1u && nseg > 1u { zv = seg_road(0u, g1, h1, zv); }
@@ -573,61 +492,82 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
             observe(0u, y, road);
         }
     }
-    var n = st.steps_done;
-    var status = st.status;
     let end = min(chunk.step_end, P.steps);
     // the first output step after n: sample_start, then every decimation-th step (a counter
     // instead of a remainder per step)
     let m0 = n + 1u;
+    // the next step at which a sine road is re-anchored: the next multiple of the interval
+    var anchor = (n / SINE_ANCHOR_STEPS + 1u) * SINE_ANCHOR_STEPS;
     var next = P.sample_start;
     if m0 > P.sample_start {
         let r = (m0 - P.sample_start) % P.decimation;
         next = m0 + select(P.decimation - r, 0u, r == 0u);
     }
     // steps in runs up to the next output sample, so that a SIMD driver (llvmpipe, which runs
-    // both sides of every branch) evaluates the observers once per sample, not once per step
+    // both sides of every branch) evaluates the observers and the divergence check once per
+    // sample, not once per step (a state that runs away stays beyond the limits, or non-finite,
+    // until the sample: divergence is reported at the first sample at or after it)
     loop {
         if n >= end || status != 0u {
             break;
         }
-        let stop = min(end, next);
+        var stop = min(end, next);
+        if SINE_ROAD {
+            stop = min(stop, anchor);
+        }
         loop {
             if n >= stop {
                 break;
             }
             let j = 2u * n;
-            if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j, g0, h0); }
-            if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j, g1, h1); }
-            if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j, g2, h2); }
-            if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j, g3, h3); }
-            var zv = vec2<f32>(0.0, 0.0);
-            if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 1u, g0, h0, zv); }
-            if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 1u, g1, h1, zv); }
-            if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 1u, g2, h2, zv); }
-            if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 1u, g3, h3, zv); }
-            let r1 = harmonics_road(j + 1u, zv);
-            if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j + 1u, g0, h0); }
-            if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j + 1u, g1, h1); }
-            if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j + 1u, g2, h2); }
-            if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j + 1u, g3, h3); }
-            zv = vec2<f32>(0.0, 0.0);
-            if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 2u, g0, h0, zv); }
-            if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 2u, g1, h1, zv); }
-            if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 2u, g2, h2, zv); }
-            if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 2u, g3, h3, zv); }
-            let r2 = harmonics_road(j + 2u, zv);
+            var r1: vec2<f32>;
+            var r2: vec2<f32>;
+            if SINE_ROAD {
+                let s1 = sine_rotate(sc, g0);
+                r1 = sine_road(s1, g0);
+                sc = sine_rotate(s1, g0);
+                r2 = sine_road(sc, g0);
+            } else {
+                if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j, g0, h0); }
+                if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j, g1, h1); }
+                if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j, g2, h2); }
+                if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j, g3, h3); }
+                var zv = vec2<f32>(0.0, 0.0);
+                if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 1u, g0, h0, zv); }
+                if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 1u, g1, h1, zv); }
+                if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 1u, g2, h2, zv); }
+                if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 1u, g3, h3, zv); }
+                r1 = harmonics_road(j + 1u, zv);
+                if SEGMENTS > 0u && nseg > 0u { h0 = seg_advance(j + 1u, g0, h0); }
+                if SEGMENTS > 1u && nseg > 1u { h1 = seg_advance(j + 1u, g1, h1); }
+                if SEGMENTS > 2u && nseg > 2u { h2 = seg_advance(j + 1u, g2, h2); }
+                if SEGMENTS > 3u && nseg > 3u { h3 = seg_advance(j + 1u, g3, h3); }
+                zv = vec2<f32>(0.0, 0.0);
+                if SEGMENTS > 0u && nseg > 0u { zv = seg_road(j + 2u, g0, h0, zv); }
+                if SEGMENTS > 1u && nseg > 1u { zv = seg_road(j + 2u, g1, h1, zv); }
+                if SEGMENTS > 2u && nseg > 2u { zv = seg_road(j + 2u, g2, h2, zv); }
+                if SEGMENTS > 3u && nseg > 3u { zv = seg_road(j + 2u, g3, h3, zv); }
+                r2 = harmonics_road(j + 2u, zv);
+            }
             y = rk4(j, y, road, r1, r2);
             road = r2;
             n = n + 1u;
-            if !healthy(y) {
-                status = 1u;
-                break;
-            }
         }
-        if status == 0u && n == next {
+        if SINE_ROAD && n == anchor {
+            // the rotation's rounding put back: the exact phase, outside the step loop
+            sc = sine_anchor(2u * n, g0);
+            road = sine_road(sc, g0);
+            anchor = anchor + SINE_ANCHOR_STEPS;
+        }
+        if !healthy(y) {
+            status = STATUS_DIVERGED;
+        } else if n == next {
             observe(n, y, road);
             next = next + P.decimation;
         }
+    }
+    if cut || (status == 0u && n < end) {
+        status = STATUS_CUT;
     }
     st.zs = y.zs;
     st.vs = y.vs;
@@ -639,36 +579,67 @@ fn integrate(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     st.road_v = road.y;
     st.steps_done = n;
     st.status = status;
-    if SEGMENTS > 0u && nseg > 0u { save_phase(&st, 0u, h0); }
-    if SEGMENTS > 1u && nseg > 1u { save_phase(&st, 1u, h1); }
-    if SEGMENTS > 2u && nseg > 2u { save_phase(&st, 2u, h2); }
-    if SEGMENTS > 3u && nseg > 3u { save_phase(&st, 3u, h3); }
+    if SINE_ROAD {
+        st.seg[0] = bitcast<u32>(sc.x);
+        st.seg[1] = bitcast<u32>(sc.y);
+    } else {
+        if SEGMENTS > 0u && nseg > 0u { save_phase(&st, 0u, h0); }
+        if SEGMENTS > 1u && nseg > 1u { save_phase(&st, 1u, h1); }
+        if SEGMENTS > 2u && nseg > 2u { save_phase(&st, 2u, h2); }
+        if SEGMENTS > 3u && nseg > 3u { save_phase(&st, 3u, h3); }
+    }
     states[v] = st;
-    let a = v * chunk.acc_stride;
-    acc[a] = n;
-    acc[a + 1u] = status;
-    acc[a + 2u] = n_samples;
-    acc[a + 3u] = n_lifted;
-    acc[a + 4u] = n_bump;
+    fold_accumulator(v * chunk.acc_stride, n, status);
+}
+
+// acc[o], acc[o + 1] (a compensated pair hi + lo) += x; (x, 0) on the first dispatch.
+fn fold_sum(o: u32, x: f32) {
+    if chunk.first != 0u {
+        acc[o] = bitcast<u32>(x);
+        acc[o + 1u] = 0u;
+        return;
+    }
+    let hi = bitcast<f32>(acc[o]);
+    let s = hi + x;
+    let b = s - hi;
+    let e = (hi - (s - b)) + (x - b);
+    acc[o] = bitcast<u32>(s);
+    acc[o + 1u] = bitcast<u32>(bitcast<f32>(acc[o + 1u]) + e);
+}
+
+// Folds this dispatch's counts and partial sums into the variant's accumulator at word a.
+fn fold_accumulator(a: u32, n: u32, status: u32) {
+    let first = chunk.first != 0u;
+    acc[a + ACC_STEPS] = n;
+    acc[a + ACC_STATUS] = status;
+    acc[a + ACC_CHUNK_SAMPLES] = n_samples;
+    acc[a + ACC_SAMPLES] = select(acc[a + ACC_SAMPLES], 0u, first) + n_samples;
+    acc[a + ACC_LIFTED] = select(acc[a + ACC_LIFTED], 0u, first) + n_lifted;
+    acc[a + ACC_BUMP] = select(acc[a + ACC_BUMP], 0u, first) + n_bump;
     for (var c = 0u; c < 7u; c++) {
-        let o = a + 5u + 4u * c;
-        acc[o] = bitcast<u32>(st_min[c]);
-        acc[o + 1u] = bitcast<u32>(st_max[c]);
-        acc[o + 2u] = bitcast<u32>(st_sum[c]);
-        acc[o + 3u] = bitcast<u32>(st_sq[c]);
+        let o = a + ACC_STATS + ACC_STAT_WORDS * c;
+        if first {
+            acc[o] = bitcast<u32>(st_min[c]);
+            acc[o + 1u] = bitcast<u32>(st_max[c]);
+        } else {
+            acc[o] = bitcast<u32>(min(bitcast<f32>(acc[o]), st_min[c]));
+            acc[o + 1u] = bitcast<u32>(max(bitcast<f32>(acc[o + 1u]), st_max[c]));
+        }
+        fold_sum(o + 2u, st_sum[c]);
+        fold_sum(o + 4u, st_sq[c]);
     }
     if has(F_HARMONIC) {
         for (var r = 0u; r < NB; r++) {
             let o = r * CH;
-            let b = a + ACC_HEAD + o;
-            acc[b] = bitcast<u32>(proj[o]);
-            acc[b + 1u] = bitcast<u32>(proj[o + 1u]);
-            acc[b + 2u] = bitcast<u32>(proj[o + 2u]);
-            acc[b + 3u] = bitcast<u32>(proj[o + 3u]);
-            acc[b + 4u] = bitcast<u32>(proj[o + 4u]);
-            acc[b + 5u] = bitcast<u32>(proj[o + 5u]);
-            acc[b + 6u] = bitcast<u32>(proj[o + 6u]);
-            acc[b + 7u] = bitcast<u32>(proj[o + 7u]);
+            let b = a + ACC_HEAD + ACC_PROJ_WORDS * o;
+            fold_sum(b, proj[o]);
+            fold_sum(b + 2u, proj[o + 1u]);
+            fold_sum(b + 4u, proj[o + 2u]);
+            fold_sum(b + 6u, proj[o + 3u]);
+            fold_sum(b + 8u, proj[o + 4u]);
+            fold_sum(b + 10u, proj[o + 5u]);
+            fold_sum(b + 12u, proj[o + 6u]);
+            fold_sum(b + 14u, proj[o + 7u]);
         }
     }
 }

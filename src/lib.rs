@@ -4,7 +4,9 @@
 //! - [`analytic`]: the exact FRF of the linear quarter car (state space and the paper's eq. 6).
 //! - [`model`]: the physics (spring, damper, tire, equations of motion, static equilibrium).
 //! - [`excitation`]: road inputs (sine, chirps, EUSAMA, ISO 8608).
-//! - [`engine`]: integration (RK4 over batches of variants).
+//! - [`engine`]: CPU integration (RK4 over batches of variants): reference and SIMD block engines.
+//! - [`gpu`]: the WGSL GPU engine and its op-for-op CPU f32 mirror.
+//! - [`select`]: choosing the engine (`--engine auto|cpu|cpu-reference|gpu`), GPU fallback.
 //! - [`observe`]: streaming observers (first harmonic, statistics, histograms).
 //! - [`sweep`]: sweep files, variants and their expansion.
 //! - [`plot`]: Bode plots, heat maps, line and scatter plots (PNG and SVG, embedded font).
@@ -25,6 +27,7 @@ pub mod observe;
 pub mod output;
 pub mod plot;
 pub mod run;
+pub mod select;
 pub mod spectral;
 pub mod study;
 pub mod sweep;

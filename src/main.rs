@@ -29,9 +29,10 @@ enum Command {
         /// No progress output.
         #[arg(long)]
         quiet: bool,
-        /// Variants per batch (memory grows with it; batches are the unit of --resume).
-        #[arg(long, default_value_t = 4096)]
-        batch_size: usize,
+        /// Variants per batch (memory grows with it; batches are the unit of --resume). Default:
+        /// the engine's (4096 on the CPU; on a GPU from the adapter, see `frfsweep devices`).
+        #[arg(long)]
+        batch_size: Option<usize>,
         /// Continue an interrupted run in the output directory from its last finished batch.
         #[arg(long)]
         resume: bool,
@@ -42,7 +43,7 @@ enum Command {
         /// auto (a hardware GPU when one exists, else the CPU engine), cpu (block engine, SIMD
         /// across variants), cpu-reference (scalar reference engine) or gpu.
         #[arg(long, default_value = "auto")]
-        engine: frfsweep::engine::select::EngineChoice,
+        engine: frfsweep::select::EngineChoice,
     },
     /// List the GPU adapters wgpu finds (honours WGPU_BACKEND).
     Devices,
@@ -228,15 +229,14 @@ fn real_main() -> Result<()> {
             engine,
         } => {
             let f = load(&file)?;
-            let (engine, notice) =
-                frfsweep::engine::select::select(engine, f.spec.integration.precision)?;
+            let (engine, notice) = frfsweep::select::select(engine, f.spec.integration.precision)?;
             if !quiet {
                 eprintln!("{notice}");
             }
             let opts = RunOptions {
                 out,
                 quiet,
-                batch_size,
+                batch_size: batch_size.unwrap_or_else(|| engine.preferred_batch_size()),
                 resume,
                 shard: shard.unwrap_or((0, 1)),
             };
@@ -332,6 +332,9 @@ fn real_main() -> Result<()> {
             }
             for a in all {
                 println!("{a}");
+                if a.unusable.is_none() {
+                    println!("{}", frfsweep::gpu::policy::Policy::for_adapter(&a));
+                }
             }
         }
         Command::Merge { shards, out } => {

@@ -4,12 +4,13 @@
 mod common;
 mod gpu_support;
 
-use frfsweep::engine::mirror_f32::MirrorF32Engine;
-use frfsweep::engine::select::{select, EngineChoice, FallbackEngine};
 use frfsweep::engine::{CpuEngine, Engine, Job, Precision, VariantResult};
+use frfsweep::gpu::pack::{Batch, Schedule};
+use frfsweep::gpu::MirrorF32Engine;
 use frfsweep::gpu::{list_adapters, GpuEngine, GpuOptions};
 use frfsweep::model::Response;
 use frfsweep::run;
+use frfsweep::select::{select, EngineChoice, FallbackEngine};
 use frfsweep::sweep::SweepFile;
 use gpu_support::rel;
 
@@ -63,7 +64,7 @@ fn split_batches_and_2d_dispatch_give_the_same_results() {
         ..Default::default()
     })
     .unwrap();
-    let batch = frfsweep::gpu::pack::Batch::new(&js).unwrap();
+    let batch = Batch::new(&js, &Schedule::SOFTWARE).unwrap();
     let plan = small.plan(&batch).unwrap();
     assert!(plan.variants_per_batch < js.len() / 4, "{plan:?}");
     same(&whole, &small.run(&js).unwrap());
@@ -322,4 +323,100 @@ fn select_names_the_engine_and_why() {
         .any(|a| a.name == gpu.adapter().name && a.unusable.is_none()));
     let text = gpu.adapter().to_string();
     assert!(text.contains("workgroups per dimension") && text.contains(&gpu.adapter().backend));
+}
+
+/// The ISO 8608 road of `sweeps/iso8608-road.toml` with `harmonics` road harmonics, 0.5 s, one
+/// variant per entry of `road_harmonics` (an axis over the harmonic count).
+fn iso_road(harmonics: &[usize]) -> String {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/sweeps/iso8608-road.toml"
+    ))
+    .unwrap();
+    let axes = text.find("[[axis]]").unwrap();
+    let outputs = text.find("[outputs]").unwrap();
+    let values: Vec<String> = harmonics.iter().map(|h| h.to_string()).collect();
+    let edited = format!(
+        "{}[[axis]]\nparameter = \"excitation.road_harmonics\"\nvalues = [{}]\n\n{}",
+        &text[..axes],
+        values.join(", "),
+        &text[outputs..]
+    )
+    .replace("duration = 60.0", "duration = 0.5")
+    .replace("measure_start = 5.0", "measure_start = 0.1");
+    assert!(edited.contains("duration = 0.5") && edited.contains("measure_start = 0.1"));
+    edited
+}
+
+#[test]
+fn a_step_past_the_software_loop_limit_is_refused_naming_road_harmonics() {
+    // no adapter needed: the schedule decides before anything is dispatched
+    let js = jobs(&iso_road(&[40_000]), &[]);
+    let err = Batch::new(&js, &Schedule::SOFTWARE)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("excitation.road_harmonics = 40000"), "{err}");
+    assert!(err.contains("at most 23"), "{err}");
+    // a batch holding one such variant is refused whole: its 300-harmonic neighbour never
+    // shares a SIMD group with a cut loop
+    let mixed = jobs(&iso_road(&[300, 40_000]), &[]);
+    assert!(Batch::new(&mixed, &Schedule::SOFTWARE).is_err());
+    // the limit is the software rasterizer's: the mirror and a hardware GPU take the batch
+    assert!(Batch::new(&js, &Schedule::MIRROR).is_ok());
+    assert!(Batch::new(&js, &Schedule::HARDWARE).is_ok());
+    // and 20,000 harmonics fit (1 step per dispatch)
+    let fits = jobs(&iso_road(&[20_000]), &[]);
+    assert_eq!(
+        Batch::new(&fits, &Schedule::SOFTWARE)
+            .unwrap()
+            .steps_per_dispatch,
+        1
+    );
+}
+
+#[test]
+fn forty_thousand_road_harmonics_on_the_gpu_give_the_cpu_answer_or_name_the_field() {
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    let js = jobs(&iso_road(&[40_000]), &[]);
+    match gpu.run(&js) {
+        Err(e) => {
+            let e = e.to_string();
+            assert!(gpu.policy().software, "refused on a hardware GPU: {e}");
+            assert!(e.contains("excitation.road_harmonics"), "{e}");
+        }
+        Ok(g) => {
+            let c = CpuEngine::new(Precision::F64).run(&js).unwrap();
+            let (a, b) = (&g[0].observers.stats, &c[0].observers.stats);
+            for r in [Response::SprungAcceleration, Response::TireForce] {
+                let (x, y) = (a.rms(r), b.rms(r));
+                assert!(rel(x, y) < 1e-3, "{r:?}: {x} vs {y}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_loop_cut_inside_a_step_is_detected_not_summed() {
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    if !gpu_support::is_llvmpipe(gpu) {
+        eprintln!(
+            "SKIP: only llvmpipe cuts long shader loops (adapter {})",
+            gpu.adapter().name
+        );
+        return;
+    }
+    // 20,000 harmonics fit one step per dispatch; 3 steps per dispatch run 120,000 harmonic
+    // iterations: the cut happens inside the road sum, and the kernel must say so
+    let js = jobs(&iso_road(&[20_000]), &[]);
+    let forced = GpuEngine::with_options(GpuOptions {
+        steps_per_dispatch: Some(3),
+        ..Default::default()
+    })
+    .unwrap();
+    let err = forced.run(&js[..1]).unwrap_err().to_string();
+    assert!(err.contains("stopped the shader early"), "{err}");
 }

@@ -6,9 +6,9 @@
 
 mod gpu_support;
 
-use frfsweep::engine::select::{select, EngineChoice};
 use frfsweep::engine::Precision;
 use frfsweep::gpu::GpuEngine;
+use frfsweep::select::{select, EngineChoice};
 use std::time::Instant;
 
 #[test]

@@ -1,12 +1,14 @@
 //! Parity of the GPU engine with the CPU f32 mirror (the same arithmetic) and the CPU f64
 //! reference: a bilinear stepped-sine map and chirps through the linear and the full nonlinear
-//! model.
+//! model. The mirror is held to the f64 reference in every `cargo test`, adapter or not (it is
+//! the CPU engine behind a GPU under `--engine auto`); the GPU is held to both where an adapter
+//! exists.
 
 mod common;
 mod gpu_support;
 
-use frfsweep::engine::mirror_f32::MirrorF32Engine;
 use frfsweep::engine::CpuEngine;
+use frfsweep::gpu::MirrorF32Engine;
 use frfsweep::model::Response;
 use frfsweep::run::{self, SweepResults};
 use frfsweep::sweep::SweepFile;
@@ -66,25 +68,120 @@ fn max(v: &[f64]) -> f64 {
 
 #[test]
 fn bilinear_map_agrees_with_the_mirror_and_the_f64_reference() {
+    let file = SweepFile::parse("bilinear-map-small", &bilinear_map(8, 24)).unwrap();
+    let m = run::simulate_on(&MirrorF32Engine, &file, &common::quiet()).unwrap();
+    let c = run::simulate_on(&CpuEngine::default(), &file, &common::quiet()).unwrap();
+    // the mirror on its own, on every machine
+    assert_eq!(c.variants.len(), 8 * 24);
+    assert!(c.variants.iter().all(|v| v.steps == 100_000));
+    map_against_f64("mirror", &m, &c, &m);
     let Some(gpu) = gpu_support::engine() else {
         return;
     };
-    let file = SweepFile::parse("bilinear-map-small", &bilinear_map(8, 24)).unwrap();
     let g = run::simulate_on(gpu, &file, &common::quiet()).unwrap();
+    let calm = calm_cells(&c);
+    for (r, resp) in g.responses.iter().enumerate() {
+        let mut gm = gain_diffs(&g, &m, &calm, r);
+        let gm_max = max(&gm);
+        let gm_med = median(&mut gm);
+        eprintln!(
+            "{:>22}: calm cells {}: gpu/mirror median {gm_med:.2e} max {gm_max:.2e}",
+            resp.name(),
+            calm.len()
+        );
+        assert!(gm_max < 1e-5, "{}: gpu vs mirror {gm_max:e}", resp.name());
+    }
+    map_against_f64("gpu", &g, &c, &m);
+}
+
+/// A map no other test uses: a 500 / 60 kg corner with a linear spring, a bump stop and an
+/// asymmetric table damper with hysteresis and dry friction, on a stiff tire that can lift
+/// off; 6 amplitudes x 16 frequencies, 5 s settled and 5 s fitted.
+const HEAVY_TABLE_MAP: &str = r#"name = "heavy-table-map"
+
+[vehicle]
+sprung_mass = 500.0
+unsprung_mass = 60.0
+
+[spring]
+kind = "linear"
+rate = 38000.0
+bump_stop = { gap = 0.175, stiffness = 40000.0, progression = 3.0e7 }
+
+[damper]
+kind = "table"
+compression = { velocity = [0.05, 0.15, 0.3, 0.6, 1.2], force = [180.0, 420.0, 640.0, 900.0, 1400.0] }
+rebound = { velocity = [0.05, 0.15, 0.3, 0.6, 1.2], force = [260.0, 700.0, 1050.0, 1500.0, 2300.0] }
+hysteresis = { time_constant = 0.005 }
+friction = { force = 60.0, smoothing_velocity = 0.004 }
+
+[tire]
+stiffness = 260000.0
+damping = 80.0
+lift_off = true
+
+[excitation]
+kind = "stepped-sine"
+amplitude = 0.01
+frequency = 1.0
+settle_cycles = 0
+settle_time = 5.0
+measure_cycles = 0
+measure_time = 5.0
+harmonics = 3
+
+[integration]
+dt = 0.00025
+output_rate = 1000.0
+
+[[axis]]
+parameter = "excitation.amplitude"
+log_range = { from = 0.001, to = 0.04, steps = 6 }
+
+[[axis]]
+parameter = "excitation.frequency"
+log_range = { from = 0.6, to = 25.0, steps = 16 }
+
+[outputs]
+responses = ["sprung_displacement", "unsprung_displacement", "sprung_acceleration",
+             "suspension_deflection", "tire_force"]
+"#;
+
+#[test]
+fn a_table_damper_map_on_a_new_car_agrees_with_the_f64_reference() {
+    let file = SweepFile::parse("heavy-table-map", HEAVY_TABLE_MAP).unwrap();
     let m = run::simulate_on(&MirrorF32Engine, &file, &common::quiet()).unwrap();
     let c = run::simulate_on(&CpuEngine::default(), &file, &common::quiet()).unwrap();
-    let n = g.variants.len();
-    assert_eq!(n, 8 * 24);
-    assert!(g
-        .variants
-        .iter()
-        .all(|v| v.steps == 100_000 && v.diverged_at.is_nan()));
-    // well-conditioned cells: no lift-off and no bump-stop contact in the f64 reference
-    let calm: Vec<usize> = (0..n)
+    assert_eq!(c.variants.len(), 96);
+    map_against_f64("mirror", &m, &c, &m);
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    let g = run::simulate_on(gpu, &file, &common::quiet()).unwrap();
+    map_against_f64("gpu", &g, &c, &m);
+}
+
+/// Cells without lift-off or bump-stop contact in the f64 reference `c`.
+fn calm_cells(c: &SweepResults) -> Vec<usize> {
+    (0..c.variants.len())
         .filter(|&i| {
             c.variants[i].lift_off_fraction == 0.0 && c.variants[i].bump_stop_fraction == 0.0
         })
-        .collect();
+        .collect()
+}
+
+/// The bilinear map of engine `name` (`g`) against the f64 reference `c`, with the f32 mirror
+/// `m` as the measure of what f32 rounding alone does in the contact cells.
+fn map_against_f64(name: &str, g: &SweepResults, c: &SweepResults, m: &SweepResults) {
+    let n = g.variants.len();
+    assert_eq!(n, c.variants.len());
+    assert!(g
+        .variants
+        .iter()
+        .zip(&c.variants)
+        .all(|(v, r)| v.steps == r.steps && v.diverged_at.is_nan()));
+    // well-conditioned cells: no lift-off and no bump-stop contact in the f64 reference
+    let calm = calm_cells(c);
     let lifted: Vec<usize> = (0..n).filter(|i| !calm.contains(i)).collect();
     assert!(
         calm.len() > n / 2 && !lifted.is_empty(),
@@ -92,31 +189,29 @@ fn bilinear_map_agrees_with_the_mirror_and_the_f64_reference() {
         calm.len()
     );
     for (r, resp) in g.responses.iter().enumerate() {
-        let mut gm = gain_diffs(&g, &m, &calm, r);
-        let mut gc = gain_diffs(&g, &c, &calm, r);
-        let (gm_max, gc_max) = (max(&gm), max(&gc));
-        let (gm_med, gc_med) = (median(&mut gm), median(&mut gc));
+        let mut gc = gain_diffs(g, c, &calm, r);
+        let gc_max = max(&gc);
+        let gc_med = median(&mut gc);
         eprintln!(
-            "{:>22}: calm cells {}: gpu/mirror median {gm_med:.2e} max {gm_max:.2e}; gpu/f64 median {gc_med:.2e} max {gc_max:.2e}",
+            "{:>22}: calm cells {}: {name}/f64 median {gc_med:.2e} max {gc_max:.2e}",
             resp.name(),
             calm.len()
         );
-        assert!(gm_max < 1e-5, "{}: gpu vs mirror {gm_max:e}", resp.name());
-        assert!(gc_max < 1e-4, "{}: gpu vs f64 {gc_max:e}", resp.name());
+        assert!(gc_max < 2e-5, "{}: {name} vs f64 {gc_max:e}", resp.name());
     }
     // Cells with lift-off: the contact switch amplifies a rounding difference of 1e-7 into
     // percent near wheel hop, so they are compared as a population. The bound is the measured
     // spread of the CPU f32 mirror against f64 on the same cells (f32 rounding alone) with a
     // factor 2 of margin: the GPU must be no further from f64 than f32 arithmetic itself is.
     for (r, resp) in g.responses.iter().enumerate() {
-        let mut gc = gain_diffs(&g, &c, &lifted, r);
-        let mut mc = gain_diffs(&m, &c, &lifted, r);
+        let mut gc = gain_diffs(g, c, &lifted, r);
+        let mut mc = gain_diffs(m, c, &lifted, r);
         let within =
             |v: &[f64], tol: f64| v.iter().filter(|&&d| d < tol).count() as f64 / v.len() as f64;
         let (g_share, m_share) = (within(&gc, 1e-3), within(&mc, 1e-3));
         let (g_med, m_med) = (median(&mut gc), median(&mut mc));
         eprintln!(
-            "{:>22}: lift-off cells {}: gpu/f64 median {g_med:.2e}, within 1e-3 {:.0}%; mirror/f64 median {m_med:.2e}, within 1e-3 {:.0}%",
+            "{:>22}: lift-off cells {}: {name}/f64 median {g_med:.2e}, within 1e-3 {:.0}%; mirror/f64 median {m_med:.2e}, within 1e-3 {:.0}%",
             resp.name(),
             lifted.len(),
             100.0 * g_share,
@@ -143,11 +238,11 @@ fn bilinear_map_agrees_with_the_mirror_and_the_f64_reference() {
         ("peak", Box::new(|s, i, r| s.variants[i].peak[r])),
         ("rms", Box::new(|s, i, r| s.variants[i].rms[r])),
     ];
-    for (name, get) in &arrays {
+    for (what, get) in &arrays {
         for (r, resp) in g.responses.iter().enumerate() {
-            let mut d: Vec<f64> = (0..n).map(|i| rel(get(&g, i, r), get(&c, i, r))).collect();
+            let mut d: Vec<f64> = (0..n).map(|i| rel(get(g, i, r), get(c, i, r))).collect();
             let med = median(&mut d);
-            assert!(med <= 1e-4, "{name} of {}: median {med:e}", resp.name());
+            assert!(med <= 1e-4, "{what} of {}: median {med:e}", resp.name());
         }
     }
     // THD: in the linear cells the reference is ~1e-10 and f32 rounding leaves a floor of ~1e-6
@@ -227,13 +322,33 @@ fn history_diff(a: &SweepResults, b: &SweepResults, v: usize, ch: usize) -> f64 
 }
 
 fn chirp_parity(model: &str, hist_tol: f64, stat_tol: f64) {
+    let file = SweepFile::parse("chirp", &chirp_file(model)).unwrap();
+    let m = run::simulate_on(&MirrorF32Engine, &file, &common::quiet()).unwrap();
+    let c = run::simulate_on(&CpuEngine::default(), &file, &common::quiet()).unwrap();
+    // the mirror on its own, on every machine
+    chirp_against_f64("mirror", &m, &c, hist_tol, stat_tol);
     let Some(gpu) = gpu_support::engine() else {
         return;
     };
-    let file = SweepFile::parse("chirp", &chirp_file(model)).unwrap();
     let g = run::simulate_on(gpu, &file, &common::quiet()).unwrap();
-    let m = run::simulate_on(&MirrorF32Engine, &file, &common::quiet()).unwrap();
-    let c = run::simulate_on(&CpuEngine::default(), &file, &common::quiet()).unwrap();
+    for v in 0..3 {
+        for ch in 0..8 {
+            let dm = history_diff(&g, &m, v, ch);
+            eprintln!(
+                "variant {v} {:>22}: history gpu/mirror {dm:.2e} (of peak)",
+                Response::ALL[ch].name()
+            );
+            assert!(
+                dm < hist_tol,
+                "variant {v} channel {ch}: gpu vs mirror {dm:e}"
+            );
+        }
+    }
+    chirp_against_f64("gpu", &g, &c, hist_tol, stat_tol);
+}
+
+/// The chirps of engine `name` (`g`) against the f64 reference `c`.
+fn chirp_against_f64(name: &str, g: &SweepResults, c: &SweepResults, hist_tol: f64, stat_tol: f64) {
     for v in 0..3 {
         let h = g.variants[v].history.as_ref().unwrap();
         assert_eq!(h.len(), 30_001);
@@ -247,19 +362,14 @@ fn chirp_parity(model: &str, hist_tol: f64, stat_tol: f64) {
             .fold(0.0, f64::max);
         assert!(road < 2e-6 * amp, "road differs by {road:e} m");
         for ch in 0..8 {
-            let dm = history_diff(&g, &m, v, ch);
-            let dc = history_diff(&g, &c, v, ch);
+            let dc = history_diff(g, c, v, ch);
             eprintln!(
-                "variant {v} {:>22}: history gpu/mirror {dm:.2e}, gpu/f64 {dc:.2e} (of peak)",
+                "variant {v} {:>22}: history {name}/f64 {dc:.2e} (of peak)",
                 Response::ALL[ch].name()
             );
             assert!(
-                dm < hist_tol,
-                "variant {v} channel {ch}: gpu vs mirror {dm:e}"
-            );
-            assert!(
                 dc < 10.0 * hist_tol,
-                "variant {v} channel {ch}: gpu vs f64 {dc:e}"
+                "variant {v} channel {ch}: {name} vs f64 {dc:e}"
             );
         }
         for r in 0..g.responses.len() {

@@ -5,11 +5,12 @@
 pub mod block;
 pub mod cpu;
 pub mod job;
-pub mod mirror_f32;
 pub mod rk4;
-pub mod select;
 
 pub use cpu::CpuEngine;
+
+/// Variants per batch of the CPU engines (and of `--batch-size` when no engine says otherwise).
+pub const DEFAULT_BATCH: usize = 4096;
 
 /// An integration engine: takes a batch of jobs, returns their results in the same order.
 /// Every engine integrates the model of [`crate::model`] with RK4 and feeds the same observers;
@@ -20,6 +21,18 @@ pub trait Engine: Sync {
     /// Runs a batch; an error means no result of the batch can be trusted.
     fn run(&self, jobs: &[Job]) -> crate::Result<Vec<VariantResult>>;
 
+    /// Variants per batch when the user gives none: what fills the engine without holding
+    /// more than a few tens of MiB of observers ([`DEFAULT_BATCH`] on the CPU).
+    fn preferred_batch_size(&self) -> usize {
+        DEFAULT_BATCH
+    }
+
+    /// Seconds a device spent executing the integration kernel in all runs so far, where the
+    /// engine can measure it apart from the host (GPU timestamp queries); `None` otherwise.
+    fn device_seconds(&self) -> Option<f64> {
+        None
+    }
+
     /// Whether random roads should reach this engine tabulated on the half-step grid
     /// ([`crate::excitation::SampledRoad`]) rather than as harmonics: true for CPU engines,
     /// false for the GPU, which synthesises the harmonics itself.
@@ -28,36 +41,4 @@ pub trait Engine: Sync {
     }
 }
 
-/// Runs `jobs` on `engine` with the streaming Welch observers computed on the host from the
-/// decimated samples: for engines that return time histories but do not accumulate spectra
-/// themselves (the GPU). Histories that were not asked for are dropped again.
-pub fn with_host_spectra(
-    jobs: &[Job],
-    run: impl FnOnce(&[Job]) -> crate::Result<Vec<VariantResult>>,
-) -> crate::Result<Vec<VariantResult>> {
-    use crate::observe::{Observer, SpectralObserver};
-    if jobs.iter().all(|j| j.observers.spectral.is_none()) {
-        return run(jobs);
-    }
-    let mut patched: Vec<Job> = jobs.to_vec();
-    for j in patched.iter_mut() {
-        j.observers.record |= j.observers.spectral.is_some();
-    }
-    let mut out = run(&patched)?;
-    for (r, j) in out.iter_mut().zip(jobs) {
-        if let Some((opts, resp)) = &j.observers.spectral {
-            let mut w = SpectralObserver::new(opts.clone(), resp.clone())?;
-            if let Some(rec) = &r.observers.recorder {
-                for s in &rec.samples {
-                    w.observe(s);
-                }
-            }
-            r.observers.spectral = Some(w);
-            if !j.observers.record {
-                r.observers.recorder = None;
-            }
-        }
-    }
-    Ok(out)
-}
 pub use job::{Job, Outcome, Precision, VariantResult};

@@ -164,6 +164,8 @@ pub struct GpuContext {
     pub adapter: AdapterSummary,
     /// The device's limits (the adapter's, requested in full).
     pub limits: wgpu::Limits,
+    /// Whether the device writes timestamps (`TIMESTAMP_QUERY`): the kernel's own time.
+    pub timestamps: bool,
     failures: Arc<Mutex<Failures>>,
 }
 
@@ -196,9 +198,15 @@ impl GpuContext {
             )));
         }
         let limits = adapter.limits();
+        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let features = if timestamps {
+            wgpu::Features::TIMESTAMP_QUERY
+        } else {
+            wgpu::Features::empty()
+        };
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("frfsweep"),
-            required_features: wgpu::Features::empty(),
+            required_features: features,
             required_limits: limits.clone(),
             experimental_features: wgpu::ExperimentalFeatures::disabled(),
             memory_hints: wgpu::MemoryHints::Performance,
@@ -222,6 +230,7 @@ impl GpuContext {
             device,
             queue,
             limits,
+            timestamps,
             adapter: summary,
             failures,
         })

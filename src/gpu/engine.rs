@@ -1,17 +1,22 @@
 //! [`GpuEngine`]: the [`Engine`] that integrates a batch of variants on the GPU.
 //!
-//! One run: pack the jobs ([`Batch`]), split them into sub-batches that fit the device's buffer
-//! and dispatch limits, and for each sub-batch dispatch the kernel chunk by chunk (a few
-//! thousand steps each, state kept in storage buffers between chunks). After every chunk the
-//! accumulator words are copied into one of two staging buffers: while the host maps and adds
-//! chunk `c` (in f64), the device integrates chunk `c + 1`. Pipelines (one per fitted harmonic
-//! count) and buffers are created once and reused by every later run of the engine.
+//! One run: pack the jobs ([`Batch`]) by the adapter's [`Policy`], split them into sub-batches
+//! that fit the device's buffer and dispatch limits, and for each sub-batch dispatch the kernel
+//! chunk by chunk (state and accumulators kept in storage buffers between chunks). The
+//! accumulators stay on the device: each dispatch folds its partial sums into them, and the
+//! host reads them once, after the last dispatch. Only variants whose samples are recorded (a
+//! time history or Welch spectra) are read every chunk: their records go to one of two staging
+//! buffers, and while the host streams chunk `c`'s samples into the observers, the device
+//! integrates chunk `c + 1`. On a hardware GPU the dispatches after the first are sized from
+//! its measured time. Pipelines (one per kernel specialisation) and buffers are created once
+//! and reused by every later run of the engine.
 
 use super::device::{AdapterSummary, GpuContext};
 use super::layout::*;
-use super::pack::Batch;
+use super::pack::{Batch, Schedule};
 use super::phase::PhaseState;
 use super::pipeline::{self, Pipeline};
+use super::policy::Policy;
 use super::reduce::Accumulator;
 use crate::engine::{Engine, Job, VariantResult};
 use crate::{Error, Result};
@@ -77,7 +82,11 @@ impl Cache {
 pub struct GpuEngine {
     ctx: GpuContext,
     opts: GpuOptions,
+    policy: Policy,
     cache: Mutex<Cache>,
+    /// Seconds the device spent in the kernel's dispatches so far, from timestamp queries;
+    /// `None` once a dispatch went untimed (no `TIMESTAMP_QUERY`, or past the query set).
+    kernel_seconds: Mutex<Option<f64>>,
 }
 
 impl std::fmt::Debug for GpuEngine {
@@ -121,11 +130,45 @@ impl GpuEngine {
 
     /// Opens the default adapter with `opts`.
     pub fn with_options(opts: GpuOptions) -> Result<Self> {
+        let ctx = GpuContext::new()?;
+        let policy = Policy::for_adapter(&ctx.adapter);
         Ok(Self {
-            ctx: GpuContext::new()?,
+            ctx,
             opts,
+            policy,
             cache: Mutex::new(Cache::default()),
+            kernel_seconds: Mutex::new(Some(0.0)),
         })
+    }
+
+    /// Seconds the device spent executing the kernel in every run so far (the sum of each
+    /// dispatch's timestamps), where the adapter writes timestamps.
+    pub fn kernel_seconds(&self) -> Option<f64> {
+        self.kernel_seconds.lock().ok().and_then(|g| *g)
+    }
+
+    /// Adds one sub-batch's kernel time (`None`: untimed).
+    fn add_kernel_seconds(&self, s: Option<f64>) {
+        if let Ok(mut g) = self.kernel_seconds.lock() {
+            *g = match (*g, s) {
+                (Some(a), Some(b)) => Some(a + b),
+                _ => None,
+            };
+        }
+    }
+
+    /// How the engine uses its adapter (batch and workgroup sizes, loop limit).
+    pub fn policy(&self) -> &Policy {
+        &self.policy
+    }
+
+    /// The dispatch schedule of the adapter.
+    fn schedule(&self) -> Schedule {
+        if self.policy.software {
+            Schedule::SOFTWARE
+        } else {
+            Schedule::HARDWARE
+        }
     }
 
     /// The adapter in use.
@@ -170,7 +213,7 @@ impl GpuEngine {
         if let Some(g) = self.opts.max_workgroups_per_dimension {
             max_groups = max_groups.min(g);
         }
-        let by_dispatch = WORKGROUP as u64 * max_groups as u64 * max_groups as u64;
+        let by_dispatch = self.policy.workgroup as u64 * max_groups as u64 * max_groups as u64;
         let n = by_memory.min(by_dispatch) as usize;
         if n == 0 {
             return Err(Error::Gpu(format!(
@@ -185,7 +228,7 @@ impl GpuEngine {
 
     fn pipeline_for(&self, cache: &mut Cache, k: pipeline::KernelSpec) -> Result<()> {
         if let std::collections::hash_map::Entry::Vacant(e) = cache.pipelines.entry(k) {
-            let p = pipeline::kernel(&self.ctx.device, &k)?;
+            let p = pipeline::kernel(&self.ctx.device, e.key())?;
             self.ctx.check()?;
             e.insert(p);
         }
@@ -193,7 +236,24 @@ impl GpuEngine {
     }
 
     fn run_batch(&self, jobs: &[Job]) -> Result<Vec<VariantResult>> {
-        let mut batch = Batch::new(jobs)?;
+        // longest runs first: the invocations of a workgroup (of a SIMD group on a software
+        // rasterizer) then run the same number of steps and finish together
+        let mut order: Vec<usize> = (0..jobs.len()).collect();
+        order.sort_by_key(|&i| std::cmp::Reverse(jobs[i].steps));
+        let sorted: Vec<&Job> = order.iter().map(|&i| &jobs[i]).collect();
+        let results = self.run_sorted(&sorted, &order)?;
+        let mut out: Vec<Option<VariantResult>> = (0..jobs.len()).map(|_| None).collect();
+        for (r, &i) in results.into_iter().zip(&order) {
+            out[i] = Some(r);
+        }
+        out.into_iter()
+            .map(|r| r.ok_or_else(|| Error::Gpu("a variant of the batch has no result".into())))
+            .collect()
+    }
+
+    /// Runs `jobs` (the batch's jobs by `index`, longest first).
+    fn run_sorted(&self, jobs: &[&Job], index: &[usize]) -> Result<Vec<VariantResult>> {
+        let mut batch = Batch::from_refs(jobs, &self.schedule())?;
         if let Some(s) = self.opts.steps_per_dispatch {
             batch.steps_per_dispatch = s.max(1);
             if !batch.record_slots.is_empty() {
@@ -212,7 +272,7 @@ impl GpuEngine {
             .lock()
             .map_err(|_| Error::Gpu("engine state poisoned by an earlier failure".into()))?;
         let cache = &mut *guard;
-        let result = self.run_planned(cache, &batch, jobs, plan);
+        let result = self.run_planned(cache, &batch, jobs, index, plan);
         if result.is_err() {
             // buffers may be left mapped: start afresh next time
             cache.buffers.clear();
@@ -224,13 +284,14 @@ impl GpuEngine {
         &self,
         cache: &mut Cache,
         batch: &Batch,
-        jobs: &[Job],
+        jobs: &[&Job],
+        index: &[usize],
         plan: Plan,
     ) -> Result<Vec<VariantResult>> {
         let dev = &self.ctx.device;
         let queue = &self.ctx.queue;
-        let spec = pipeline::KernelSpec::of(batch);
-        self.pipeline_for(cache, spec)?;
+        let spec = pipeline::KernelSpec::of(batch, self.policy.workgroup);
+        self.pipeline_for(cache, spec.clone())?;
         let nmax = plan.variants_per_batch.min(jobs.len()).max(1);
         let acc_bytes = (nmax * batch.acc_stride * 4) as u64;
         let rec_bytes = (batch.record_slots.len() * batch.rec_capacity * REC_WORDS * 4) as u64;
@@ -295,6 +356,7 @@ impl GpuEngine {
             let res = self.run_sub_batch(
                 batch,
                 jobs,
+                index,
                 start..end,
                 plan,
                 &pipe.pipeline,
@@ -312,11 +374,45 @@ impl GpuEngine {
         Ok(out)
     }
 
+    /// Maps `buf[..bytes]` after submission `idx`, copies its words out and unmaps it.
+    fn read_words(
+        &self,
+        buf: &wgpu::Buffer,
+        bytes: u64,
+        idx: Option<wgpu::SubmissionIndex>,
+        what: &str,
+    ) -> Result<Vec<u32>> {
+        if bytes == 0 {
+            return Ok(Vec::new());
+        }
+        let (tx, rx) = mpsc::channel();
+        buf.slice(0..bytes)
+            .map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r.is_ok());
+            });
+        self.ctx.wait(idx)?;
+        if !rx.recv().unwrap_or(false) {
+            return Err(Error::Gpu(format!("mapping the {what} for reading failed")));
+        }
+        let w = {
+            let view = buf
+                .slice(0..bytes)
+                .get_mapped_range()
+                .map_err(|e| Error::Gpu(format!("reading the {what}: {e}")))?;
+            view.chunks_exact(4)
+                .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                .collect()
+        };
+        buf.unmap();
+        Ok(w)
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn run_sub_batch(
         &self,
         batch: &Batch,
-        jobs: &[Job],
+        jobs: &[&Job],
+        index: &[usize],
         range: std::ops::Range<usize>,
         plan: Plan,
         pipeline: &wgpu::ComputePipeline,
@@ -334,77 +430,103 @@ impl GpuEngine {
         let n = range.len();
         let ps = &batch.params[range.clone()];
         queue.write_buffer(params, 0, bytes(ps));
-        let groups = (n as u32).div_ceil(WORKGROUP);
+        let groups = (n as u32).div_ceil(self.policy.workgroup);
         let gx = groups.min(plan.max_groups).max(1);
         let gy = groups.div_ceil(gx).max(1);
         let acc_bytes = (n * batch.acc_stride * 4) as u64;
         let rec_bytes = (batch.record_slots.len() * batch.rec_capacity * REC_WORDS * 4) as u64;
         let hist_bytes = (n * batch.hist_stride * 4) as u64;
+        let stride = batch.acc_stride;
         // record slots of this sub-batch: (local variant, slot)
-        let slots: HashMap<usize, usize> = batch
+        let slots: Vec<(usize, usize)> = batch
             .record_slots
             .iter()
             .enumerate()
             .filter(|(_, &v)| range.contains(&v))
             .map(|(s, &v)| (v - range.start, s))
             .collect();
-        let mut accs: Vec<Accumulator> = ps
+        let recording = !slots.is_empty();
+        let mut accs: Vec<Accumulator> = jobs[range.clone()]
             .iter()
-            .map(|p| Accumulator::new(p, batch.shader_harmonics))
-            .collect();
-        let chunks = batch.chunks();
-        let mut pending: std::collections::VecDeque<(
-            u64,
-            usize,
-            wgpu::SubmissionIndex,
-            mpsc::Receiver<bool>,
-        )> = Default::default();
-        let process =
-            |accs: &mut Vec<Accumulator>,
-             (c, slot, idx, rx): (u64, usize, wgpu::SubmissionIndex, mpsc::Receiver<bool>)|
-             -> Result<()> {
-                self.ctx.wait(Some(idx))?;
-                if !rx.recv().unwrap_or(false) {
-                    return Err(Error::Gpu("mapping the results for reading failed".into()));
+            .map(|j| Accumulator::new(j))
+            .collect::<Result<_>>()?;
+        // a recording chunk's staging holds its records then its accumulator words (for the
+        // samples each variant recorded in it)
+        let rec_region = if recording { rec_bytes } else { 0 };
+        let chunk_bytes = rec_region + if recording { acc_bytes } else { 0 };
+        if recording {
+            for st in staging {
+                if st.size() < chunk_bytes {
+                    return Err(Error::Gpu("staging buffer smaller than a chunk".into()));
                 }
-                let buf = &staging[slot];
-                let r = {
-                    let view = buf
-                        .slice(0..acc_bytes + rec_bytes)
-                        .get_mapped_range()
-                        .map_err(|e| Error::Gpu(format!("reading the results: {e}")))?;
-                    let owned;
-                    let words: &[u32] = match bytemuck::try_cast_slice(&view) {
-                        Ok(w) => w,
-                        Err(_) => {
-                            owned = view
-                                .chunks_exact(4)
-                                .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                                .collect::<Vec<u32>>();
-                            &owned
-                        }
-                    };
-                    let (aw, rw) = words.split_at(acc_bytes as usize / 4);
-                    let end = batch.chunk_end(c);
-                    let stride = batch.acc_stride;
-                    let cap = batch.rec_capacity * REC_WORDS;
-                    accs.par_iter_mut().enumerate().try_for_each(|(v, a)| {
-                        let w = &aw[v * stride..(v + 1) * stride];
-                        let r = slots.get(&v).map(|&s| &rw[s * cap..(s + 1) * cap]);
-                        a.add_chunk(range.start + v, &ps[v], jobs[range.start + v].dt, w, r, end)
-                    })
-                };
-                buf.unmap();
-                r
-            };
-        for c in 0..chunks {
-            let slot = (c % 2) as usize;
+            }
+        }
+        let mut pending: std::collections::VecDeque<(usize, wgpu::SubmissionIndex)> =
+            Default::default();
+        let process = |accs: &mut Vec<Accumulator>,
+                       (slot, idx): (usize, wgpu::SubmissionIndex)|
+         -> Result<()> {
+            let words = self.read_words(&staging[slot], chunk_bytes, Some(idx), "records")?;
+            let (rw, aw) = words.split_at(rec_region as usize / 4);
+            let cap = batch.rec_capacity * REC_WORDS;
+            for &(v, s) in &slots {
+                let samples = aw[v * stride + ACC_CHUNK_SAMPLES];
+                let j = jobs[range.start + v];
+                accs[v].add_records(
+                    index[range.start + v],
+                    &ps[v],
+                    j.dt,
+                    samples,
+                    &rw[s * cap..(s + 1) * cap],
+                )?;
+            }
+            Ok(())
+        };
+        // timestamps around every dispatch, resolved once at the end (a query set holds at most
+        // QUERY_SET_MAX_QUERIES: a longer schedule goes untimed)
+        let most_chunks = batch
+            .max_steps
+            .div_ceil(batch.steps_per_dispatch.max(1))
+            .max(1);
+        let timer = (self.ctx.timestamps && 2 * most_chunks <= wgpu::QUERY_SET_MAX_QUERIES as u64)
+            .then(|| {
+                let count = 2 * most_chunks as u32;
+                let set = dev.create_query_set(&wgpu::QuerySetDescriptor {
+                    label: Some("kernel time"),
+                    ty: wgpu::QueryType::Timestamp,
+                    count,
+                });
+                let size = count as u64 * wgpu::QUERY_SIZE as u64;
+                let resolve = dev.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("kernel time resolve"),
+                    size,
+                    usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                });
+                let read = dev.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("kernel time read"),
+                    size,
+                    usage: READBACK,
+                    mapped_at_creation: false,
+                });
+                (set, resolve, read)
+            });
+        let adaptive = !self.policy.software
+            && !recording
+            && self.opts.steps_per_dispatch.is_none()
+            && batch.max_steps > batch.steps_per_dispatch;
+        let mut steps_per_dispatch = batch.steps_per_dispatch;
+        let mut start = 0u64;
+        let mut c = 0usize;
+        while start < batch.max_steps || c == 0 {
+            let end = (start + steps_per_dispatch).min(batch.max_steps);
+            let last = end >= batch.max_steps;
             let ch = Chunk {
-                step_end: batch.chunk_end(c) as u32,
+                step_end: end as u32,
                 first: (c == 0) as u32,
                 n_variants: n as u32,
                 groups_x: gx,
-                acc_stride: batch.acc_stride as u32,
+                acc_stride: stride as u32,
                 hist_stride: batch.hist_stride as u32,
                 rec_capacity: batch.rec_capacity as u32,
                 pad: 0,
@@ -417,84 +539,91 @@ impl GpuEngine {
                 enc.clear_buffer(hist, 0, None);
             }
             {
+                let writes = timer
+                    .as_ref()
+                    .map(|(set, ..)| wgpu::ComputePassTimestampWrites {
+                        query_set: set,
+                        beginning_of_pass_write_index: Some(2 * c as u32),
+                        end_of_pass_write_index: Some(2 * c as u32 + 1),
+                    });
                 let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                     label: Some("integrate"),
-                    timestamp_writes: None,
+                    timestamp_writes: writes,
                 });
                 pass.set_pipeline(pipeline);
                 pass.set_bind_group(0, bind, &[]);
                 pass.dispatch_workgroups(gx, gy, 1);
             }
-            enc.copy_buffer_to_buffer(acc, 0, &staging[slot], 0, acc_bytes);
-            if rec_bytes > 0 {
-                enc.copy_buffer_to_buffer(rec, 0, &staging[slot], acc_bytes, rec_bytes);
+            let slot = c % 2;
+            if recording {
+                enc.copy_buffer_to_buffer(rec, 0, &staging[slot], 0, rec_bytes);
+                enc.copy_buffer_to_buffer(acc, 0, &staging[slot], rec_region, acc_bytes);
             }
-            if c + 1 == chunks && hist_bytes > 0 {
+            if last && hist_bytes > 0 {
                 enc.copy_buffer_to_buffer(hist, 0, hist_staging, 0, hist_bytes);
             }
+            let t0 = std::time::Instant::now();
             let idx = queue.submit([enc.finish()]);
             self.ctx.check()?;
-            let (tx, rx) = mpsc::channel();
-            staging[slot].slice(0..acc_bytes + rec_bytes).map_async(
-                wgpu::MapMode::Read,
-                move |r| {
-                    let _ = tx.send(r.is_ok());
-                },
-            );
-            pending.push_back((c, slot, idx, rx));
-            if pending.len() == 2 {
-                if let Some(p) = pending.pop_front() {
-                    process(&mut accs, p)?;
+            if recording {
+                pending.push_back((slot, idx));
+                if pending.len() == 2 {
+                    if let Some(p) = pending.pop_front() {
+                        process(&mut accs, p)?;
+                    }
                 }
+            } else if adaptive && c == 0 {
+                // the first dispatch alone, timed: the later ones are sized from it
+                self.ctx.wait(Some(idx))?;
+                steps_per_dispatch =
+                    Policy::next_dispatch_steps(end - start, t0.elapsed().as_secs_f64());
+            }
+            start = end;
+            c += 1;
+            if last {
+                break;
             }
         }
         while let Some(p) = pending.pop_front() {
             process(&mut accs, p)?;
         }
-        let hist_words: Vec<u32> = if hist_bytes > 0 {
-            let (tx, rx) = mpsc::channel();
-            hist_staging
-                .slice(0..hist_bytes)
-                .map_async(wgpu::MapMode::Read, move |r| {
-                    let _ = tx.send(r.is_ok());
-                });
-            self.ctx.wait(None)?;
-            if !rx.recv().unwrap_or(false) {
-                return Err(Error::Gpu(
-                    "mapping the histograms for reading failed".into(),
-                ));
+        // the accumulators, once per batch
+        let words = {
+            let mut enc = dev.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("accumulators"),
+            });
+            enc.copy_buffer_to_buffer(acc, 0, &staging[0], 0, acc_bytes);
+            if let Some((set, resolve, read)) = &timer {
+                let used = 2 * c as u32;
+                enc.resolve_query_set(set, 0..used, resolve, 0);
+                enc.copy_buffer_to_buffer(resolve, 0, read, 0, used as u64 * 8);
             }
-            let w = {
-                let view = hist_staging
-                    .slice(0..hist_bytes)
-                    .get_mapped_range()
-                    .map_err(|e| Error::Gpu(format!("reading the histograms: {e}")))?;
-                view.chunks_exact(4)
-                    .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                    .collect()
-            };
-            hist_staging.unmap();
-            w
-        } else {
-            Vec::new()
+            let idx = queue.submit([enc.finish()]);
+            self.read_words(&staging[0], acc_bytes, Some(idx), "accumulators")?
         };
-        for (v, a) in accs.iter().enumerate() {
-            if !a.done(&ps[v]) {
-                return Err(Error::Gpu(format!(
-                    "variant {}: the run ended before its last step",
-                    range.start + v
-                )));
+        let hist_words = self.read_words(hist_staging, hist_bytes, None, "histograms")?;
+        self.add_kernel_seconds(match &timer {
+            Some((_, _, read)) => {
+                let t = self.read_words(read, 2 * c as u64 * 8, None, "timestamps")?;
+                let tick = queue.get_timestamp_period() as f64 * 1e-9;
+                let at = |i: usize| t[2 * i] as u64 | (t[2 * i + 1] as u64) << 32;
+                Some(
+                    (0..c)
+                        .map(|k| at(2 * k + 1).saturating_sub(at(2 * k)) as f64 * tick)
+                        .sum(),
+                )
             }
-        }
+            None => None,
+        });
         let hs = batch.hist_stride;
-        Ok(accs
-            .into_par_iter()
+        accs.into_par_iter()
             .enumerate()
             .map(|(v, a)| {
                 let h = (hs > 0).then(|| &hist_words[v * hs..(v + 1) * hs]);
-                a.finish(&jobs[range.start + v], &ps[v], h)
+                let w = &words[v * stride..(v + 1) * stride];
+                a.finish(index[range.start + v], jobs[range.start + v], &ps[v], w, h)
             })
-            .collect())
+            .collect()
     }
 
     /// Advances chirp phases on the device: `starts` are (state, dd) pairs; each of `dispatches`
@@ -621,8 +750,16 @@ impl Engine for GpuEngine {
         if jobs.is_empty() {
             return Ok(Vec::new());
         }
-        // Welch spectra are accumulated on the host from the decimated samples.
-        crate::engine::with_host_spectra(jobs, |j| self.run_batch(j))
+        // Welch spectra stream from each chunk's decimated samples (reduce::Accumulator).
+        self.run_batch(jobs)
+    }
+
+    fn preferred_batch_size(&self) -> usize {
+        self.policy.batch
+    }
+
+    fn device_seconds(&self) -> Option<f64> {
+        self.kernel_seconds()
     }
 
     fn tabulated_roads(&self) -> bool {

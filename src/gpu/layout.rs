@@ -5,45 +5,100 @@
 //!
 //! Also the word layout of the per-chunk accumulator and record buffers.
 
-/// Defines a `#[repr(C)]` Pod struct and `FIELDS`: (name, offset, size) of every field.
+/// Defines a `#[repr(C)]` Pod struct, `FIELDS` (name, offset, size of every field) and `WGSL`
+/// (the struct's WGSL definition, field docs as comments), so the shader's structs are
+/// generated from these definitions rather than written twice.
 macro_rules! gpu_struct {
-    ($(#[$m:meta])* pub struct $name:ident { $($(#[$fm:meta])* pub $f:ident : $t:ty,)* }) => {
-        $(#[$m])*
+    ($(#[doc = $d:literal])* pub struct $name:ident { $($(#[doc = $fd:literal])* pub $f:ident : $t:ty,)* }) => {
+        $(#[doc = $d])*
         #[repr(C)]
         #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-        pub struct $name { $($(#[$fm])* pub $f: $t,)* }
+        pub struct $name { $($(#[doc = $fd])* pub $f: $t,)* }
         impl $name {
             /// Every field: name, byte offset, byte size (as the WGSL struct must have them).
             pub const FIELDS: &'static [(&'static str, usize, usize)] = &[
                 $((stringify!($f), std::mem::offset_of!($name, $f), std::mem::size_of::<$t>()),)*
             ];
+            /// The struct in WGSL: (name, Rust type, doc lines) of every field.
+            const WGSL_FIELDS: &'static [(&'static str, &'static str, &'static [&'static str])] = &[
+                $((stringify!($f), stringify!($t), &[$($fd),*]),)*
+            ];
+            /// The WGSL definition of the struct.
+            pub fn wgsl() -> String {
+                wgsl_struct(stringify!($name), &[$($d),*], Self::WGSL_FIELDS)
+            }
         }
     };
+}
+
+/// WGSL type of a Rust field type of [`gpu_struct!`]: `f32`, `u32`, `[u32; N]`.
+fn wgsl_type(rust: &str) -> String {
+    let t: String = rust.chars().filter(|c| !c.is_whitespace()).collect();
+    match t.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+        Some(inner) => {
+            let (elem, n) = inner.split_once(';').expect("array type [T; N]");
+            format!("array<{}, {n}>", wgsl_type(elem))
+        }
+        None => t,
+    }
+}
+
+fn wgsl_struct(name: &str, docs: &[&str], fields: &[(&str, &str, &[&str])]) -> String {
+    let mut s = String::new();
+    for d in docs {
+        s += &format!("//{d}\n");
+    }
+    s += &format!("struct {name} {{\n");
+    for (f, t, fd) in fields {
+        for d in *fd {
+            s += &format!("    //{d}\n");
+        }
+        s += &format!("    {f}: {},\n", wgsl_type(t));
+    }
+    s + "}\n"
 }
 
 /// Most chirp segments (or sines) one variant's road may have on the GPU.
 pub const MAX_SEGMENTS: usize = 4;
 /// Most points of one piecewise-linear table on the GPU (the unrolled search covers 129).
 pub const MAX_TABLE_POINTS: usize = 129;
-/// Invocations per workgroup (the shader's `@workgroup_size`).
+/// Invocations per workgroup the engine needs at least, and uses on a software rasterizer (the
+/// kernel's `@workgroup_size` is [`crate::gpu::pipeline::KernelSpec::workgroup`]).
 pub const WORKGROUP: u32 = 64;
 /// Device channels of the fit: road `z_r`, `z_M`, `z_m`, `z̈_M`, `z̈_m`, deflection, `ΔF_t`, `F_d`.
 pub const CHANNELS: usize = 8;
 /// Accumulator words before the projections: steps, status, samples, lifted-off samples,
-/// bump-stop samples, then (min, max, sum, sum of squares) of 7 responses.
-pub const ACC_HEAD: usize = 33;
+/// bump-stop samples, samples of the last chunk, then (min, max, sum, sum of squares) of 7
+/// responses, each sum as a compensated pair (hi, lo) of f32: [`ACC_STAT_WORDS`] words each.
+///
+/// The accumulator stays on the device for the whole batch: each dispatch folds its own f32
+/// partial sums into it (min/max, counts, and the two-sum `s = hi + x`, `lo += (hi - (s - b)) +
+/// (x - b)` with `b = s - hi`, so that `hi + lo` carries about 48 bits), and the host reads it
+/// once, after the last dispatch.
+pub const ACC_HEAD: usize = ACC_STATS + 7 * ACC_STAT_WORDS;
 /// Accumulator word: steps executed so far.
 pub const ACC_STEPS: usize = 0;
-/// Accumulator word: 1 when the variant diverged.
+/// Accumulator word: [`STATUS_DIVERGED`], [`STATUS_CUT`] or 0.
 pub const ACC_STATUS: usize = 1;
-/// Accumulator word: samples observed in the chunk.
+/// Accumulator word: samples observed so far.
 pub const ACC_SAMPLES: usize = 2;
 /// Accumulator word: samples with the tire off the road.
 pub const ACC_LIFTED: usize = 3;
 /// Accumulator word: samples on the bump stop or hard limit.
 pub const ACC_BUMP: usize = 4;
+/// Accumulator word: samples of the last dispatch (the records it wrote).
+pub const ACC_CHUNK_SAMPLES: usize = 5;
 /// First statistics word.
-pub const ACC_STATS: usize = 5;
+pub const ACC_STATS: usize = 6;
+/// Words per response of the statistics: min, max, (sum hi, sum lo), (sum of squares hi, lo).
+pub const ACC_STAT_WORDS: usize = 6;
+/// Words per projection: its compensated pair (hi, lo).
+pub const ACC_PROJ_WORDS: usize = 2;
+/// [`ACC_STATUS`]: the variant diverged (its state left the runaway limits or went non-finite).
+pub const STATUS_DIVERGED: u32 = 1;
+/// [`ACC_STATUS`]: a loop of the invocation ended before its bound (a driver's loop limit cut
+/// the shader short): the batch has no trustworthy result.
+pub const STATUS_CUT: u32 = 2;
 /// Words per recorded sample: 8 channels (f32 bits) and flags (1 lifted off, 2 bump stop).
 pub const REC_WORDS: usize = 9;
 /// Words of segment phase state in [`State::seg`] per segment.
@@ -75,6 +130,18 @@ pub const F_HARMONIC: u32 = 128;
 pub const F_HISTOGRAM: u32 = 256;
 /// Time history recorded.
 pub const F_RECORD: u32 = 512;
+/// The spring has a stop (bump stop, hard limit or rebound stop).
+pub const F_STOPS: u32 = 1024;
+/// The road is one sine for the whole run (advanced by rotation, see [`SINE_ANCHOR_STEPS`]).
+pub const F_SINE_ROAD: u32 = 2048;
+/// The road has random-road harmonics.
+pub const F_ROAD_HARMONICS: u32 = 4096;
+/// Steps between two exact anchors of a sine road: in between, its `(sin φ, cos φ)` advance by
+/// the rotation ([`Segment::rot_sin`], [`Segment::rot_cos`]) of one half step, 2 multiplies and
+/// 2 multiply-adds instead of a polynomial `sin`/`cos` and a 96-bit phase step. The rotation's
+/// f32 rounding (about 6e-8 per half step) grows to at most about 1e-6 before the next anchor
+/// (from the exact integer phase, [`crate::gpu::phase`]) puts it back.
+pub const SINE_ANCHOR_STEPS: u32 = 8;
 
 /// Gap (m) and compression (m) standing for an absent stop: never reached.
 pub const UNREACHABLE: f32 = 1.0e30;
@@ -245,8 +312,10 @@ gpu_struct! {
         pub dd0: u32,
         /// Time from half step `j_end` to the segment's end `t_1` (s).
         pub tau_end: f32,
-        /// Padding.
-        pub pad1: u32,
+        /// `sin δ` of a sine's phase increment `δ` per half step (rad), f32 of the f64 value.
+        pub rot_sin: f32,
+        /// `cos δ`.
+        pub rot_cos: f32,
     }
 }
 
@@ -312,7 +381,73 @@ gpu_struct! {
 
 /// Words per variant of the accumulator with `harmonics` fitted (0: no fit in the batch).
 pub fn acc_stride(harmonics: Option<usize>) -> usize {
-    ACC_HEAD + harmonics.map(|k| (2 * k + 1) * CHANNELS).unwrap_or(0)
+    ACC_HEAD
+        + harmonics
+            .map(|k| (2 * k + 1) * CHANNELS * ACC_PROJ_WORDS)
+            .unwrap_or(0)
+}
+
+/// The constants and structs the shaders share with the host, in WGSL, generated from this
+/// module (and the divergence limits of [`crate::engine::cpu`]): prepended to every shader
+/// source by [`crate::gpu::pipeline`], so a value changed here is the shader's value too.
+pub fn wgsl_prelude() -> String {
+    use crate::engine::cpu::{RUNAWAY_DISPLACEMENT, RUNAWAY_VELOCITY};
+    let u = |name: &str, v: u64| format!("const {name}: u32 = {v}u;\n");
+    let f = |name: &str, v: f64| format!("const {name}: f32 = {v:?};\n");
+    let mut s = String::from(
+        "// ---- generated from src/gpu/layout.rs (layout::wgsl_prelude): do not edit ----\n",
+    );
+    for (name, v) in [
+        ("MAX_SEGMENTS", MAX_SEGMENTS as u64),
+        ("CH", CHANNELS as u64),
+        ("ACC_STEPS", ACC_STEPS as u64),
+        ("ACC_STATUS", ACC_STATUS as u64),
+        ("ACC_SAMPLES", ACC_SAMPLES as u64),
+        ("ACC_LIFTED", ACC_LIFTED as u64),
+        ("ACC_BUMP", ACC_BUMP as u64),
+        ("ACC_CHUNK_SAMPLES", ACC_CHUNK_SAMPLES as u64),
+        ("ACC_STATS", ACC_STATS as u64),
+        ("ACC_STAT_WORDS", ACC_STAT_WORDS as u64),
+        ("ACC_PROJ_WORDS", ACC_PROJ_WORDS as u64),
+        ("ACC_HEAD", ACC_HEAD as u64),
+        ("REC_WORDS", REC_WORDS as u64),
+        ("SEG_WORDS", SEG_WORDS as u64),
+        ("STATUS_DIVERGED", STATUS_DIVERGED as u64),
+        ("STATUS_CUT", STATUS_CUT as u64),
+        ("F_SPRING_TABLE", F_SPRING_TABLE as u64),
+        ("F_DAMPER_MASK", F_DAMPER_MASK as u64),
+        ("DAMPER_LINEAR", DAMPER_LINEAR as u64),
+        ("DAMPER_BILINEAR", DAMPER_BILINEAR as u64),
+        ("DAMPER_TABLE", DAMPER_TABLE as u64),
+        ("DAMPER_ADJUSTABLE", DAMPER_ADJUSTABLE as u64),
+        ("F_HYSTERESIS", F_HYSTERESIS as u64),
+        ("F_FRICTION", F_FRICTION as u64),
+        ("F_CONTROL", F_CONTROL as u64),
+        ("F_LIFT_OFF", F_LIFT_OFF as u64),
+        ("F_HARMONIC", F_HARMONIC as u64),
+        ("F_HISTOGRAM", F_HISTOGRAM as u64),
+        ("F_RECORD", F_RECORD as u64),
+        ("F_STOPS", F_STOPS as u64),
+        ("F_SINE_ROAD", F_SINE_ROAD as u64),
+        ("F_ROAD_HARMONICS", F_ROAD_HARMONICS as u64),
+        ("SINE_ANCHOR_STEPS", SINE_ANCHOR_STEPS as u64),
+    ] {
+        s += &u(name, v);
+    }
+    s += &f("RUNAWAY_DISPLACEMENT", RUNAWAY_DISPLACEMENT);
+    s += &f("RUNAWAY_VELOCITY", RUNAWAY_VELOCITY);
+    for st in [
+        Chunk::wgsl(),
+        Params::wgsl(),
+        Segment::wgsl(),
+        Harmonic::wgsl(),
+        State::wgsl(),
+        ProbeConfig::wgsl(),
+    ] {
+        s += "\n";
+        s += &st;
+    }
+    s + "// ---- end of generated code ----\n"
 }
 
 #[cfg(test)]

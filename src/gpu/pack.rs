@@ -2,20 +2,53 @@
 //! and random-road harmonics (deduplicated across variants), and the dispatch schedule. The
 //! GPU engine and the CPU mirror both start from the same [`Batch`].
 
+use super::hinge::HingeTable;
 use super::layout::*;
 use super::phase::{chirp_start, cycles_u64, split64, split96};
+use super::policy::{HARDWARE_FIRST_DISPATCH_STEPS, SOFTWARE_LOOP_BUDGET, SOFTWARE_LOOP_LIMIT};
 use crate::engine::Job;
 use crate::excitation::{ChirpSegment, Excitation};
 use crate::model::{DamperCurve, PiecewiseLinear, SpringCurve};
 use crate::{Error, Result};
 use std::collections::HashMap;
 
-/// Shader loop iterations allowed per invocation and dispatch. Mesa's llvmpipe silently stops
-/// shader loops after 65,535 iterations per invocation (all loops together); the schedule keeps
-/// every dispatch below this budget, and the host checks each invocation's step count anyway.
-pub const LOOP_BUDGET: u64 = 48_000;
-/// Most steps per dispatch (so no single dispatch runs long on a real GPU either).
-pub const MAX_STEPS_PER_DISPATCH: u64 = 4096;
+/// How a batch's steps are split into dispatches, per kind of adapter
+/// ([`super::policy::Policy`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Schedule {
+    /// Loop iterations per invocation and dispatch to stay below, where the driver limits
+    /// them: sizes every dispatch from the batch's iterations per step.
+    pub loop_budget: Option<u64>,
+    /// The driver's limit itself: a batch one step of which would pass
+    /// [`Self::loop_budget`] is refused (its loops would be cut short, silently).
+    pub loop_limit: Option<u64>,
+    /// Most steps of one dispatch (of the first one, where the engine sizes the later ones
+    /// from its measured time).
+    pub max_steps_per_dispatch: u64,
+}
+
+impl Schedule {
+    /// A software rasterizer (llvmpipe): dispatches within the loop budget, a step that passes
+    /// it refused.
+    pub const SOFTWARE: Self = Self {
+        loop_budget: Some(SOFTWARE_LOOP_BUDGET),
+        loop_limit: Some(SOFTWARE_LOOP_LIMIT),
+        max_steps_per_dispatch: 4096,
+    };
+    /// The CPU mirror: the software rasterizer's dispatches (so that it gives llvmpipe's
+    /// partial sums op for op), without its limit.
+    pub const MIRROR: Self = Self {
+        loop_limit: None,
+        ..Self::SOFTWARE
+    };
+    /// A hardware GPU: no loop limit; the first dispatch's length.
+    pub const HARDWARE: Self = Self {
+        loop_budget: None,
+        loop_limit: None,
+        max_steps_per_dispatch: HARDWARE_FIRST_DISPATCH_STEPS,
+    };
+}
+
 /// Most steps of one variant (its half steps must fit a u32).
 pub const MAX_STEPS: u64 = (u32::MAX as u64 - 8) / 2;
 
@@ -46,6 +79,10 @@ pub struct Batch {
     pub max_steps: u64,
     /// Samples per record slot and chunk.
     pub rec_capacity: usize,
+    /// The spring table, when every variant has the same one (the kernel's `SPRING_UNIFORM`).
+    pub uniform_spring: Option<HingeTable>,
+    /// The damper table, when every variant has a table damper and the same table.
+    pub uniform_damper: Option<HingeTable>,
 }
 
 fn unsupported(what: impl std::fmt::Display) -> Error {
@@ -219,21 +256,27 @@ impl Packer {
             dd1,
             dd0,
             tau_end: 0.0,
-            pad1: 0,
+            rot_sin: 0.0,
+            rot_cos: 1.0,
         }
     }
 }
 
 /// Loop iterations one step may cost in the kernel (every loop counted, unrolled or not).
-fn iterations_per_step(segments: u64, harmonics: u64, fit_k: u64, decimation: u64) -> u64 {
+pub fn iterations_per_step(segments: u64, harmonics: u64, fit_k: u64, decimation: u64) -> u64 {
     // main loop, 2 × (advance + evaluate) over segments, 2 evaluations over harmonics,
     // and per sample: record (8), statistics (7) and the fit (K) loops.
     1 + 4 * segments + 2 * harmonics + (16 + fit_k).div_ceil(decimation.max(1)) + 1
 }
 
 impl Batch {
-    /// Packs `jobs`; errors name what the GPU cannot run.
-    pub fn new(jobs: &[Job]) -> Result<Self> {
+    /// Packs `jobs` for dispatches by `schedule`; errors name what the GPU cannot run.
+    pub fn new(jobs: &[Job], schedule: &Schedule) -> Result<Self> {
+        Self::from_refs(&jobs.iter().collect::<Vec<_>>(), schedule)
+    }
+
+    /// [`Self::new`] for jobs in the order given (variant `i` of the batch is `jobs[i]`).
+    pub fn from_refs(jobs: &[&Job], schedule: &Schedule) -> Result<Self> {
         let mut pk = Packer::default();
         let mut params = Vec::with_capacity(jobs.len());
         let mut record_slots = Vec::new();
@@ -242,7 +285,7 @@ impl Batch {
         let mut max_bins = 0usize;
         let (mut max_seg, mut max_harm, mut min_dec) = (0u64, 0u64, u64::MAX);
         let mut max_steps = 0u64;
-        for (i, job) in jobs.iter().enumerate() {
+        for (i, &job) in jobs.iter().enumerate() {
             if job.steps > MAX_STEPS {
                 return Err(unsupported(format!(
                     "{} steps in one variant (at most {MAX_STEPS})",
@@ -265,8 +308,41 @@ impl Batch {
         }
         let shader_harmonics = max_fit.max(1);
         let per_step = iterations_per_step(max_seg, max_harm, shader_harmonics as u64, min_dec);
-        let steps_per_dispatch = (LOOP_BUDGET / per_step).clamp(1, MAX_STEPS_PER_DISPATCH);
+        if let (Some(budget), Some(limit)) = (schedule.loop_budget, schedule.loop_limit) {
+            if per_step > budget {
+                let rest = iterations_per_step(max_seg, 0, shader_harmonics as u64, min_dec);
+                return Err(unsupported(format!(
+                    "excitation.road_harmonics = {max_harm}: one RK4 step runs {per_step} shader loop \
+                     iterations, and this adapter (a software rasterizer) ends an invocation's \
+                     loops after {limit} without a word; at most {} road harmonics run on it \
+                     (--engine cpu runs any number)",
+                    budget.saturating_sub(rest) / 2
+                )));
+            }
+        }
+        let steps_per_dispatch = match schedule.loop_budget {
+            Some(budget) => budget / per_step,
+            None => schedule.max_steps_per_dispatch,
+        }
+        .clamp(1, schedule.max_steps_per_dispatch.max(1));
+        let uniform = |flag: u32, table: fn(&Params) -> Option<(u32, u32)>| {
+            let first = table(params.first()?)?;
+            let all = params
+                .iter()
+                .all(|p| p.flags & flag == flag && table(p) == Some(first));
+            let (o, len) = (first.0 as usize, first.1 as usize);
+            all.then(|| HingeTable::new(&pk.tables[o..o + len]))
+        };
+        let uniform_spring = uniform(F_SPRING_TABLE, |p| {
+            (p.flags & F_SPRING_TABLE != 0).then_some((p.spring_table, p.spring_table_len))
+        });
+        let uniform_damper = uniform(0, |p| {
+            (p.flags & F_DAMPER_MASK == DAMPER_TABLE)
+                .then_some((p.damper_table, p.damper_table_len))
+        });
         Ok(Self {
+            uniform_spring,
+            uniform_damper,
             params,
             tables: pk.tables,
             segments: pk.segments,
@@ -284,6 +360,11 @@ impl Batch {
             steps_per_dispatch,
             max_steps,
         })
+    }
+
+    /// Whether every variant's road is one sine for the whole run (the kernel's `SINE_ROAD`).
+    pub fn sine_road(&self) -> bool {
+        !self.params.is_empty() && self.params.iter().all(|p| p.flags & F_SINE_ROAD != 0)
     }
 
     /// Number of chunks (dispatches) the batch takes.
@@ -335,6 +416,10 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
     if let Some(r) = &sys.spring.rebound_stop {
         p.rebound_compression = f(r.compression);
         p.rebound_stiffness = f(r.stiffness);
+    }
+    let s = &sys.spring;
+    if s.bump_stop.is_some() || s.hard_limit.is_some() || s.rebound_stop.is_some() {
+        flags |= F_STOPS;
     }
     // damper
     let d = &sys.damper;
@@ -403,7 +488,7 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
                 0.5 * job.dt,
                 s.phase / std::f64::consts::TAU,
             );
-            let seg = pk.push_segment(
+            let mut seg = pk.push_segment(
                 s.amplitude,
                 s.frequency,
                 0.0,
@@ -414,7 +499,11 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
                 ph.words(),
                 dd,
             );
+            // the rotation by one half step's phase, for the sine road's recurrence
+            let delta = std::f64::consts::TAU * s.frequency * 0.5 * job.dt;
+            (seg.rot_sin, seg.rot_cos) = (f(delta.sin()), f(delta.cos()));
             pk.segments.push(seg);
+            flags |= F_SINE_ROAD;
         }
         Excitation::Chirp(c) => {
             let segs: Vec<Segment> = c
@@ -468,6 +557,9 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
             };
             p.harmonic_first = first;
             p.harmonic_count = amps.len() as u32;
+            if !amps.is_empty() {
+                flags |= F_ROAD_HARMONICS;
+            }
         }
     }
     p.segment_count = pk.segments.len() as u32 - p.segment_first;
@@ -491,7 +583,7 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
         p.hist_hi = f(hi);
         p.hist_scale = f(bins as f64 / (hi - lo));
     }
-    if job.observers.record {
+    if super::reduce::records(job) {
         flags |= F_RECORD;
         p.record_slot = slots.len() as u32;
         slots.push(index);

@@ -11,19 +11,10 @@ pub const KERNEL_WGSL: &str = include_str!("../../shaders/quarter_car.wgsl");
 /// The phase-probe test kernel.
 pub const PROBE_WGSL: &str = include_str!("../../shaders/phase_probe.wgsl");
 
-/// The line of the kernel the host rewrites with the batch's harmonic count.
-const HARMONICS_LINE: &str = "const HARMONICS: u32 = 5u;";
-/// The lines of the kernel the host rewrites with the batch's model features.
-const ANY_FLAGS_LINE: &str = "const ANY_FLAGS: u32 = 0xffffffffu;";
-const ALL_FLAGS_LINE: &str = "const ALL_FLAGS: u32 = 0u;";
-const DAMPER_KINDS_LINE: &str = "const DAMPER_KINDS: u32 = 15u;";
-const SEGMENTS_LINE: &str = "const SEGMENTS: u32 = 4u;";
-const TAPER_LINE: &str = "const TAPER: bool = true;";
-
 /// What one compiled kernel supports: the batch's fit size and the union of its variants'
 /// features. A software rasteriser (llvmpipe) runs both sides of every branch under a lane mask,
 /// so code a batch never needs is removed at compile time instead of skipped at run time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub struct KernelSpec {
     /// Harmonics of the fit (at least 1).
     pub harmonics: usize,
@@ -37,6 +28,12 @@ pub struct KernelSpec {
     pub segments: u32,
     /// Whether any segment has a taper.
     pub taper: bool,
+    /// Invocations per workgroup (the adapter's [`super::policy::Policy::workgroup`]).
+    pub workgroup: u32,
+    /// The spring table every variant shares, written into the kernel as hinges.
+    pub spring: Option<crate::gpu::hinge::HingeTable>,
+    /// The damper table every variant shares.
+    pub damper: Option<crate::gpu::hinge::HingeTable>,
 }
 
 impl KernelSpec {
@@ -49,11 +46,14 @@ impl KernelSpec {
             damper_kinds: 15,
             segments: 4,
             taper: true,
+            workgroup: crate::gpu::layout::WORKGROUP,
+            spring: None,
+            damper: None,
         }
     }
 
-    /// The smallest kernel that runs every variant of `batch`.
-    pub fn of(batch: &crate::gpu::pack::Batch) -> Self {
+    /// The smallest kernel that runs every variant of `batch`, in workgroups of `workgroup`.
+    pub fn of(batch: &crate::gpu::pack::Batch, workgroup: u32) -> Self {
         use crate::gpu::layout::F_DAMPER_MASK;
         let mut s = Self {
             harmonics: batch.shader_harmonics.max(1),
@@ -62,6 +62,9 @@ impl KernelSpec {
             damper_kinds: 0,
             segments: 0,
             taper: batch.segments.iter().any(|g| g.taper > 0.0),
+            workgroup,
+            spring: batch.uniform_spring.clone(),
+            damper: batch.uniform_damper.clone(),
         };
         for p in &batch.params {
             s.any_flags |= p.flags & !F_DAMPER_MASK;
@@ -78,45 +81,73 @@ pub fn kernel_source(harmonics: usize) -> String {
     kernel_source_for(&KernelSpec::all(harmonics))
 }
 
-/// The kernel's full source for `spec`.
+/// The specialisation constants of `spec` in WGSL: the batch's fit size and features, which
+/// the kernel tests as constants so that code for an absent feature folds away.
+fn spec_constants(spec: &KernelSpec) -> String {
+    format!(
+        "// ---- the batch's specialisation (pipeline::KernelSpec) ----\n\
+         // Harmonics K of the least-squares fit (the batch's largest K).\n\
+         const HARMONICS: u32 = {}u;\n\
+         // OR of the feature flags: features some variant of the batch uses.\n\
+         const ANY_FLAGS: u32 = {:#x}u;\n\
+         // AND of the feature flags: features every variant of the batch uses.\n\
+         const ALL_FLAGS: u32 = {:#x}u;\n\
+         // Damper kinds present (bit kind >> 1).\n\
+         const DAMPER_KINDS: u32 = {}u;\n\
+         // Most road segments of one variant; whether any segment tapers.\n\
+         const SEGMENTS: u32 = {}u;\n\
+         const TAPER: bool = {};\n\
+         // Invocations per workgroup.\n\
+         const WORKGROUP: u32 = {}u;\n",
+        spec.harmonics.max(1),
+        spec.any_flags,
+        spec.all_flags & spec.any_flags,
+        spec.damper_kinds & 15,
+        spec.segments.min(crate::gpu::layout::MAX_SEGMENTS as u32),
+        spec.taper,
+        spec.workgroup.max(1),
+    )
+}
+
+/// The shared tables' functions: `spring_uniform` and `damper_uniform` as hinge sums, and
+/// whether each is used (a table no variant shares gets a stub the kernel never calls).
+fn table_functions(spec: &KernelSpec) -> String {
+    let mut s = String::new();
+    for (flag, name, t) in [
+        ("SPRING_UNIFORM", "spring_uniform", &spec.spring),
+        ("DAMPER_UNIFORM", "damper_uniform", &spec.damper),
+    ] {
+        match t {
+            Some(t) => s += &format!("const {flag}: bool = true;\n{}", t.wgsl(name)),
+            None => {
+                s += &format!(
+                    "const {flag}: bool = false;\nfn {name}(x: f32) -> f32 {{\n    return x;\n}}\n"
+                )
+            }
+        }
+    }
+    s
+}
+
+/// The kernel's full source for `spec`: the generated prelude ([`layout::wgsl_prelude`]), the
+/// specialisation constants, the math and phase libraries and the kernel.
+///
+/// [`layout::wgsl_prelude`]: crate::gpu::layout::wgsl_prelude
 pub fn kernel_source_for(spec: &KernelSpec) -> String {
-    let k = spec.harmonics.max(1);
-    let kernel = KERNEL_WGSL
-        .replacen(HARMONICS_LINE, &format!("const HARMONICS: u32 = {k}u;"), 1)
-        .replacen(
-            ANY_FLAGS_LINE,
-            &format!("const ANY_FLAGS: u32 = {:#x}u;", spec.any_flags),
-            1,
-        )
-        .replacen(
-            ALL_FLAGS_LINE,
-            &format!(
-                "const ALL_FLAGS: u32 = {:#x}u;",
-                spec.all_flags & spec.any_flags
-            ),
-            1,
-        )
-        .replacen(
-            DAMPER_KINDS_LINE,
-            &format!("const DAMPER_KINDS: u32 = {}u;", spec.damper_kinds & 15),
-            1,
-        )
-        .replacen(
-            SEGMENTS_LINE,
-            &format!("const SEGMENTS: u32 = {}u;", spec.segments.min(4)),
-            1,
-        )
-        .replacen(
-            TAPER_LINE,
-            &format!("const TAPER: bool = {};", spec.taper),
-            1,
-        );
-    format!("{FMATH_WGSL}\n{PHASE_WGSL}\n{kernel}")
+    format!(
+        "{}{}{}\n{FMATH_WGSL}\n{PHASE_WGSL}\n{KERNEL_WGSL}",
+        crate::gpu::layout::wgsl_prelude(),
+        spec_constants(spec),
+        table_functions(spec)
+    )
 }
 
 /// The phase probe's full source.
 pub fn probe_source() -> String {
-    format!("{FMATH_WGSL}\n{PHASE_WGSL}\n{PROBE_WGSL}")
+    format!(
+        "{}\n{FMATH_WGSL}\n{PHASE_WGSL}\n{PROBE_WGSL}",
+        crate::gpu::layout::wgsl_prelude()
+    )
 }
 
 /// Parses and validates WGSL with naga, as wgpu will; errors carry naga's report.
@@ -240,16 +271,7 @@ mod tests {
             assert!(m.entry_points.iter().any(|e| e.name == "integrate"));
             assert!(kernel_source(k).contains(&format!("const HARMONICS: u32 = {k}u;")));
         }
-        // every specialisation is valid too, and the host's lines are found in the kernel
-        for line in [
-            HARMONICS_LINE,
-            ANY_FLAGS_LINE,
-            DAMPER_KINDS_LINE,
-            SEGMENTS_LINE,
-            TAPER_LINE,
-        ] {
-            assert!(KERNEL_WGSL.contains(line), "{line}");
-        }
+        // every specialisation is valid too
         for segments in 0..=4 {
             for damper_kinds in [1, 2, 4, 8, 6, 15] {
                 for any_flags in [0, crate::gpu::layout::F_HARMONIC, u32::MAX] {
@@ -260,6 +282,9 @@ mod tests {
                         damper_kinds,
                         segments,
                         taper: segments % 2 == 0,
+                        workgroup: [64, 128, 256][segments as usize % 3],
+                        spring: None,
+                        damper: None,
                     };
                     validate("quarter_car", &kernel_source_for(&spec))
                         .unwrap_or_else(|e| panic!("{spec:?}: {e}"));
@@ -268,7 +293,8 @@ mod tests {
         }
         let m = validate("phase_probe", &probe_source()).unwrap_or_else(|e| panic!("{e}"));
         assert!(m.entry_points.iter().any(|e| e.name == "probe_phase"));
-        // the pieces on their own: the math and phase libraries are valid modules too
+        // the pieces on their own: the prelude, the math and phase libraries are valid modules
+        validate("prelude", &crate::gpu::layout::wgsl_prelude()).unwrap_or_else(|e| panic!("{e}"));
         validate("fmath", FMATH_WGSL).unwrap_or_else(|e| panic!("{e}"));
         validate("phase", PHASE_WGSL).unwrap_or_else(|e| panic!("{e}"));
         // and a broken shader is reported, not accepted

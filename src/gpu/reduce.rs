@@ -1,13 +1,19 @@
-//! From per-chunk device words to a [`VariantResult`], in f64: the chunk partial sums (each an
-//! f32 sum over at most one dispatch of samples) are added in f64, the first-harmonic Gram
+//! From the device's accumulator words to a [`VariantResult`], in f64: the compensated pairs
+//! the kernel folds each dispatch's f32 partial sums into ([`fold_chunk`] is the same fold on
+//! the CPU, for the mirror) are read once per batch, the first-harmonic Gram
 //! matrix is computed on the host in closed form (it depends only on the sample times), and the
-//! total tire force `W + ΔF_t` is derived from `ΔF_t` exactly. Shared by the GPU engine and the
-//! CPU mirror, so both take the same path from the same words.
+//! total tire force `W + ΔF_t` is derived from `ΔF_t` exactly. Welch spectra are accumulated
+//! here too: each chunk's decimated samples stream into the same [`SpectralObserver`] the CPU
+//! engines use and are dropped, so memory depends on the variants, not on the simulated
+//! seconds. Shared by the GPU engine and the CPU mirror, so both take the same path from the
+//! same words.
 
 use super::layout::*;
 use crate::engine::{Job, Outcome, VariantResult};
 use crate::model::ResponseSample;
-use crate::observe::{ChannelStats, FirstHarmonic, Histogram, Observers, Recorder, Stats};
+use crate::observe::{
+    ChannelStats, FirstHarmonic, Histogram, Observer, Observers, Recorder, SpectralObserver, Stats,
+};
 use crate::{Error, Result};
 use std::f64::consts::{PI, TAU};
 
@@ -19,154 +25,222 @@ const TOTAL_TIRE: usize = 6;
 /// Device channel of the dynamic tire force.
 const DEV_TIRE: usize = 6;
 
-/// One variant's sums so far (f64).
-#[derive(Debug, Clone)]
+/// One dispatch's partial sums of one variant, as the kernel keeps them in private memory
+/// (f32), before [`fold_chunk`] adds them to the batch's accumulator words.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChunkPartial {
+    /// Steps done at the end of the dispatch (in all).
+    pub steps: u32,
+    /// [`STATUS_DIVERGED`], [`STATUS_CUT`] or 0.
+    pub status: u32,
+    /// Samples of the dispatch.
+    pub samples: u32,
+    /// Samples with the tire off the road.
+    pub lifted: u32,
+    /// Samples on the bump stop or hard limit.
+    pub bump: u32,
+    /// Minima of the 7 statistics channels.
+    pub min: [f32; 7],
+    /// Maxima.
+    pub max: [f32; 7],
+    /// Sums.
+    pub sum: [f32; 7],
+    /// Sums of squares.
+    pub sq: [f32; 7],
+    /// Projections, basis function-major (`NB × CHANNELS`); empty without a fit.
+    pub proj: Vec<f32>,
+}
+
+/// `hi + lo += x` as the kernel's `fold_sum` (two-sum in f32); `(x, 0)` on the first dispatch.
+fn fold_sum(w: &mut [u32], o: usize, x: f32, first: bool) {
+    if first {
+        w[o] = x.to_bits();
+        w[o + 1] = 0;
+        return;
+    }
+    let hi = f32::from_bits(w[o]);
+    let s = hi + x;
+    let b = s - hi;
+    let e = (hi - (s - b)) + (x - b);
+    w[o] = s.to_bits();
+    w[o + 1] = (f32::from_bits(w[o + 1]) + e).to_bits();
+}
+
+/// Folds one dispatch's partial sums into a variant's accumulator words, operation for
+/// operation as the kernel's `fold_accumulator` (the CPU mirror's device memory).
+pub fn fold_chunk(w: &mut [u32], first: bool, c: &ChunkPartial) {
+    let keep = |old: u32| if first { 0 } else { old };
+    w[ACC_STEPS] = c.steps;
+    w[ACC_STATUS] = c.status;
+    w[ACC_CHUNK_SAMPLES] = c.samples;
+    w[ACC_SAMPLES] = keep(w[ACC_SAMPLES]).wrapping_add(c.samples);
+    w[ACC_LIFTED] = keep(w[ACC_LIFTED]).wrapping_add(c.lifted);
+    w[ACC_BUMP] = keep(w[ACC_BUMP]).wrapping_add(c.bump);
+    for k in 0..7 {
+        let o = ACC_STATS + ACC_STAT_WORDS * k;
+        if first {
+            w[o] = c.min[k].to_bits();
+            w[o + 1] = c.max[k].to_bits();
+        } else {
+            w[o] = f32::from_bits(w[o]).min(c.min[k]).to_bits();
+            w[o + 1] = f32::from_bits(w[o + 1]).max(c.max[k]).to_bits();
+        }
+        fold_sum(w, o + 2, c.sum[k], first);
+        fold_sum(w, o + 4, c.sq[k], first);
+    }
+    for (i, &x) in c.proj.iter().enumerate() {
+        fold_sum(w, ACC_HEAD + ACC_PROJ_WORDS * i, x, first);
+    }
+}
+
+/// One variant's records and observers on the host, and at the end its accumulator words read
+/// back from the device, turned into a [`VariantResult`] (in f64).
+#[derive(Debug)]
 pub struct Accumulator {
-    steps: u64,
-    diverged: bool,
-    samples: u64,
-    lifted: u64,
-    bump: u64,
-    min: [f64; 7],
-    max: [f64; 7],
-    sum: [f64; 7],
-    sq: [f64; 7],
-    /// Projections per basis function and device channel.
-    proj: Vec<[f64; CHANNELS]>,
+    /// Samples received as records so far.
+    recorded: u64,
+    /// The time history, when the job asks for it.
     history: Option<Vec<ResponseSample>>,
+    /// Welch spectra fed record by record, when the job asks for them.
+    spectral: Option<SpectralObserver>,
+}
+
+/// Whether the device must record a job's samples: for its history or for its spectra.
+pub fn records(job: &Job) -> bool {
+    job.observers.record || job.observers.spectral.is_some()
 }
 
 fn fl(w: u32) -> f64 {
     f32::from_bits(w) as f64
 }
 
+/// A compensated pair `hi + lo` of the accumulator, in f64.
+fn pair(w: &[u32], o: usize) -> f64 {
+    fl(w[o]) + fl(w[o + 1])
+}
+
 impl Accumulator {
-    /// Empty sums for a job packed as `p` in a batch whose shader fits `shader_k` harmonics.
-    pub fn new(p: &Params, shader_k: usize) -> Self {
-        Self {
-            steps: 0,
-            diverged: false,
-            samples: 0,
-            lifted: 0,
-            bump: 0,
-            min: [f64::INFINITY; 7],
-            max: [f64::NEG_INFINITY; 7],
-            sum: [0.0; 7],
-            sq: [0.0; 7],
-            proj: if p.flags & F_HARMONIC != 0 {
-                vec![[0.0; CHANNELS]; 2 * shader_k + 1]
-            } else {
-                vec![]
-            },
-            history: (p.flags & F_RECORD != 0).then(Vec::new),
-        }
+    /// The host side of `job`'s run.
+    pub fn new(job: &Job) -> Result<Self> {
+        let spectral = match &job.observers.spectral {
+            Some((opts, resp)) => Some(SpectralObserver::new(opts.clone(), resp.clone())?),
+            None => None,
+        };
+        Ok(Self {
+            recorded: 0,
+            history: job.observers.record.then(Vec::new),
+            spectral,
+        })
     }
 
-    /// Adds one chunk: `words` are the variant's accumulator words, `rec` its record words
-    /// (when recorded), `end` the chunk's last step. An invocation that ran fewer steps than
-    /// asked without diverging is an error (a driver that cuts shader loops short): no partial
-    /// result is ever returned.
-    pub fn add_chunk(
+    /// Takes one dispatch's records of variant `index` (packed as `p`): `samples` of them
+    /// ([`ACC_CHUNK_SAMPLES`]) in `rec`, which holds at most its capacity. Each sample goes to
+    /// the Welch observer and the history as asked, and is dropped.
+    pub fn add_records(
         &mut self,
         index: usize,
         p: &Params,
         dt: f64,
-        words: &[u32],
-        rec: Option<&[u32]>,
-        end: u64,
+        samples: u32,
+        rec: &[u32],
     ) -> Result<()> {
-        let steps = words[ACC_STEPS] as u64;
-        let status = words[ACC_STATUS];
-        let want = end.min(p.steps as u64);
-        if self.diverged {
-            return Ok(());
-        }
-        if status > 1 || steps < self.steps || (status == 0 && steps != want) || steps > want {
+        let cap = rec.len() / REC_WORDS;
+        if samples as usize > cap {
             return Err(Error::Gpu(format!(
-                "variant {index}: the device reports {steps} of {want} steps done (status {status}); \
-                 the driver stopped the shader early, so the batch has no trustworthy result"
+                "variant {index}: {samples} samples in one dispatch, room for {cap}"
             )));
         }
-        let samples = words[ACC_SAMPLES] as u64;
-        if let (Some(hist), Some(rec)) = (self.history.as_mut(), rec) {
-            let cap = rec.len() / REC_WORDS;
-            if samples as usize > cap {
-                return Err(Error::Gpu(format!(
-                    "variant {index}: {samples} samples in one chunk, room for {cap}"
-                )));
+        let w = p.wheel_load as f64;
+        for m in 0..samples as usize {
+            let r = &rec[m * REC_WORDS..(m + 1) * REC_WORDS];
+            let k = self.recorded + m as u64;
+            let done = p.sample_start as u64 + k * p.decimation as u64;
+            let mut values = [0.0; 8];
+            for (c, &resp) in STAT_RESPONSE.iter().enumerate() {
+                values[resp] = fl(r[c + 1]);
             }
-            let w = p.wheel_load as f64;
-            for m in 0..samples as usize {
-                let r = &rec[m * REC_WORDS..(m + 1) * REC_WORDS];
-                let k = self.samples + m as u64;
-                let done = p.sample_start as u64 + k * p.decimation as u64;
-                let mut values = [0.0; 8];
-                for (c, &resp) in STAT_RESPONSE.iter().enumerate() {
-                    values[resp] = fl(r[c + 1]);
-                }
-                values[TOTAL_TIRE] = w + values[5];
-                hist.push(ResponseSample {
-                    t: done as f64 * dt,
-                    road: fl(r[0]),
-                    values,
-                    lifted_off: r[8] & 1 != 0,
-                    on_bump_stop: r[8] & 2 != 0,
-                });
+            values[TOTAL_TIRE] = w + values[5];
+            let s = ResponseSample {
+                t: done as f64 * dt,
+                road: fl(r[0]),
+                values,
+                lifted_off: r[8] & 1 != 0,
+                on_bump_stop: r[8] & 2 != 0,
+            };
+            if let Some(o) = self.spectral.as_mut() {
+                o.observe(&s);
+            }
+            if let Some(h) = self.history.as_mut() {
+                h.push(s);
             }
         }
-        if samples > 0 {
-            for c in 0..7 {
-                let o = ACC_STATS + 4 * c;
-                self.min[c] = self.min[c].min(fl(words[o]));
-                self.max[c] = self.max[c].max(fl(words[o + 1]));
-                self.sum[c] += fl(words[o + 2]);
-                self.sq[c] += fl(words[o + 3]);
-            }
-            for (i, row) in self.proj.iter_mut().enumerate() {
-                for (c, v) in row.iter_mut().enumerate() {
-                    *v += fl(words[ACC_HEAD + i * CHANNELS + c]);
-                }
-            }
-        }
-        self.samples += samples;
-        self.lifted += words[ACC_LIFTED] as u64;
-        self.bump += words[ACC_BUMP] as u64;
-        self.steps = steps;
-        self.diverged = status == 1;
+        self.recorded += samples as u64;
         Ok(())
     }
 
-    /// Whether the variant has run all its steps (or diverged).
-    pub fn done(&self, p: &Params) -> bool {
-        self.diverged || self.steps >= p.steps as u64
-    }
-
-    /// The finished observers; `hist` is the variant's histogram words.
-    pub fn finish(self, job: &Job, p: &Params, hist: Option<&[u32]>) -> VariantResult {
+    /// The finished observers of variant `index` from its accumulator `words` after the last
+    /// dispatch and its histogram words `hist`. An invocation that ran fewer steps than asked
+    /// without diverging, or whose loops were cut ([`STATUS_CUT`]), is an error: no partial
+    /// result is ever returned.
+    pub fn finish(
+        self,
+        index: usize,
+        job: &Job,
+        p: &Params,
+        words: &[u32],
+        hist: Option<&[u32]>,
+    ) -> Result<VariantResult> {
+        let steps = words[ACC_STEPS] as u64;
+        let status = words[ACC_STATUS];
+        let want = p.steps as u64;
+        let diverged = status == STATUS_DIVERGED;
+        if status >= STATUS_CUT || (!diverged && steps != want) {
+            return Err(Error::Gpu(format!(
+                "variant {index}: the device reports {steps} of {want} steps done (status {status}); \
+                 the driver stopped the shader early (a loop ended before its bound), so the \
+                 batch has no trustworthy result"
+            )));
+        }
+        let n = words[ACC_SAMPLES] as u64;
+        if (self.history.is_some() || self.spectral.is_some()) && self.recorded != n {
+            return Err(Error::Gpu(format!(
+                "variant {index}: {} samples recorded, {n} observed",
+                self.recorded
+            )));
+        }
         let w = p.wheel_load as f64;
-        let n = self.samples;
         let mut stats = Stats {
             count: n,
-            lifted_off: self.lifted,
-            on_bump_stop: self.bump,
+            lifted_off: words[ACC_LIFTED] as u64,
+            on_bump_stop: words[ACC_BUMP] as u64,
             ..Default::default()
+        };
+        let stat = |c: usize| {
+            let o = ACC_STATS + ACC_STAT_WORDS * c;
+            (
+                fl(words[o]),
+                fl(words[o + 1]),
+                pair(words, o + 2),
+                pair(words, o + 4),
+            )
         };
         if n > 0 {
             for (c, &resp) in STAT_RESPONSE.iter().enumerate() {
+                let (min, max, sum, sum_sq) = stat(c);
                 stats.channels[resp] = ChannelStats {
-                    min: self.min[c],
-                    max: self.max[c],
-                    sum: self.sum[c],
-                    sum_sq: self.sq[c],
+                    min,
+                    max,
+                    sum,
+                    sum_sq,
                 };
             }
-            let t = DEV_TIRE - 1;
+            let (min, max, sum, sq) = stat(DEV_TIRE - 1);
             let nf = n as f64;
             stats.channels[TOTAL_TIRE] = ChannelStats {
-                min: w + self.min[t],
-                max: w + self.max[t],
-                sum: nf * w + self.sum[t],
-                sum_sq: nf * w * w + 2.0 * w * self.sum[t] + self.sq[t],
+                min: w + min,
+                max: w + max,
+                sum: nf * w + sum,
+                sum_sq: nf * w * w + 2.0 * w * sum + sq,
             };
         }
         let harmonic = job.observers.harmonic.map(|(freq, k)| {
@@ -180,13 +254,21 @@ impl Accumulator {
                 n,
                 fh.harmonics,
             );
-            for i in 0..nb.min(self.proj.len()) {
-                let d = &self.proj[i];
+            let d = |i: usize, c: usize| {
+                let o = ACC_HEAD + ACC_PROJ_WORDS * (i * CHANNELS + c);
+                if n > 0 && o + 1 < words.len() {
+                    pair(words, o)
+                } else {
+                    0.0
+                }
+            };
+            for i in 0..nb {
                 let row = &mut fh.proj[i];
-                row[0] = d[0];
-                row[1..=6].copy_from_slice(&d[1..=6]);
-                row[1 + TOTAL_TIRE] = d[DEV_TIRE] + w * fh.gram[i];
-                row[8] = d[7];
+                for (c, v) in row.iter_mut().enumerate().take(7) {
+                    *v = d(i, c);
+                }
+                row[1 + TOTAL_TIRE] = d(i, DEV_TIRE) + w * fh.gram[i];
+                row[8] = d(i, 7);
             }
             fh.count = n;
             fh
@@ -202,19 +284,19 @@ impl Accumulator {
             }
             h
         });
-        VariantResult {
+        Ok(VariantResult {
             outcome: Outcome {
-                steps: self.steps,
-                diverged_at: self.diverged.then_some(self.steps as f64 * job.dt),
+                steps,
+                diverged_at: diverged.then_some(steps as f64 * job.dt),
             },
             observers: Observers {
                 stats,
                 harmonic,
                 histogram,
                 recorder: self.history.map(|samples| Recorder { samples }),
-                spectral: None,
+                spectral: self.spectral,
             },
-        }
+        })
     }
 }
 

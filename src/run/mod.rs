@@ -39,7 +39,7 @@ impl Default for RunOptions {
         Self {
             out: None,
             quiet: false,
-            batch_size: 4096,
+            batch_size: crate::engine::DEFAULT_BATCH,
             resume: false,
             shard: (0, 1),
         }
@@ -122,9 +122,9 @@ pub fn tabulate_roads(plans: &mut [Plan], roads: &mut RoadCache) {
 }
 
 /// Integrates every variant of `file` on the CPU engine of the file's precision
-/// ([`crate::engine::select::cpu`]).
+/// ([`crate::select::cpu`]).
 pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
-    let engine = crate::engine::select::cpu(file.spec.integration.precision);
+    let engine = crate::select::cpu(file.spec.integration.precision);
     simulate_on(engine.as_ref(), file, opts)
 }
 
@@ -190,10 +190,10 @@ pub fn layout(file: &SweepFile) -> Result<(store::Layout, Vec<f64>)> {
     ))
 }
 
-/// Runs a sweep file on the CPU engine of its precision ([`crate::engine::select::cpu`]) and
+/// Runs a sweep file on the CPU engine of its precision ([`crate::select::cpu`]) and
 /// writes its run directory.
 pub fn run(file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
-    let engine = crate::engine::select::cpu(file.spec.integration.precision);
+    let engine = crate::select::cpu(file.spec.integration.precision);
     run_on(engine.as_ref(), file, opts)
 }
 

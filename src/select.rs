@@ -1,6 +1,7 @@
-//! Choosing the engine: `--engine auto|cpu|cpu-reference|gpu`.
+//! Choosing the engine (above both the CPU engines of [`crate::engine`] and the GPU engine of
+//! [`crate::gpu`], so that neither imports the other): `--engine auto|cpu|cpu-reference|gpu`.
 //!
-//! - `cpu`: the block engine (variants in SIMD lanes, [`super::block`]) in the sweep's
+//! - `cpu`: the block engine (variants in SIMD lanes, [`crate::engine::block`]) in the sweep's
 //!   precision.
 //! - `cpu-reference`: the scalar reference engine ([`CpuEngine`]), one variant at a time: the
 //!   definition the others are tested against, 30-70x slower.
@@ -10,11 +11,11 @@
 //!   on the CPU: in f32 on the shader's op-for-op mirror ([`MirrorF32Engine`]), so that the
 //!   batches moved off the GPU give the GPU's numbers. Every choice comes with a one-line notice saying which engine and why.
 
-use super::block::BlockEngine;
-use super::cpu::CpuEngine;
-use super::job::{Job, Precision, VariantResult};
-use super::mirror_f32::MirrorF32Engine;
-use super::Engine;
+use crate::engine::block::BlockEngine;
+use crate::engine::cpu::CpuEngine;
+use crate::engine::job::{Job, Precision, VariantResult};
+use crate::engine::Engine;
+use crate::gpu::mirror::MirrorF32Engine;
 use crate::gpu::GpuEngine;
 use crate::Result;
 use std::sync::Mutex;
@@ -179,6 +180,18 @@ impl Engine for FallbackEngine {
             }
         }
         self.cpu.run(jobs)
+    }
+
+    fn preferred_batch_size(&self) -> usize {
+        self.gpu.preferred_batch_size()
+    }
+
+    fn device_seconds(&self) -> Option<f64> {
+        // the CPU batches after a fallback are not device time
+        self.fallback_reason()
+            .is_none()
+            .then(|| self.gpu.device_seconds())
+            .flatten()
     }
 
     fn tabulated_roads(&self) -> bool {

@@ -12,11 +12,12 @@
 // round the same decimal to f32.
 #![allow(clippy::excessive_precision, clippy::approx_constant)]
 
-use super::job::{Job, VariantResult};
+use crate::engine::{Job, VariantResult};
 use crate::gpu::layout::*;
 use crate::gpu::pack::Batch;
+use crate::gpu::pack::Schedule;
 use crate::gpu::phase::{phase_at, PhaseState};
-use crate::gpu::reduce::Accumulator;
+use crate::gpu::reduce::{fold_chunk, Accumulator, ChunkPartial};
 use rayon::prelude::*;
 
 const TURN_RAD: f32 = 1.4629180792671596e-9;
@@ -41,6 +42,29 @@ pub fn sincos_turns(p: u32) -> (f32, f32) {
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// `(sin φ, cos φ)` of sine road `sg` at half step `j` from the exact phase (`sine_anchor`).
+fn sine_anchor(j: u32, sg: &Segment) -> (f32, f32) {
+    let inc = ((sg.d2 as u64) << 32) | sg.d1 as u64;
+    let p0 = ((sg.phase_hi as u64) << 32) | sg.phase_lo as u64;
+    sincos_turns(phase_at(j, inc, p0))
+}
+
+/// One half step on by the segment's rotation (`sine_rotate`).
+fn sine_rotate((s, c): (f32, f32), sg: &Segment) -> (f32, f32) {
+    (
+        s * sg.rot_cos + c * sg.rot_sin,
+        c * sg.rot_cos - s * sg.rot_sin,
+    )
+}
+
+/// `(A sin φ, A 2π f cos φ)` (`sine_road`).
+fn sine_road((s, c): (f32, f32), sg: &Segment) -> (f32, f32) {
+    (
+        sg.amplitude * s,
+        sg.amplitude * ((TAU * sg.start_frequency) * c),
+    )
 }
 
 /// `e^x` for `x` in [1, 20] (`exp_f`).
@@ -143,7 +167,9 @@ impl Kernel<'_> {
 
     fn spring_force(&self, x: f32) -> f32 {
         let p = self.p;
-        let mut f = if self.has(F_SPRING_TABLE) {
+        let mut f = if let (true, Some(t)) = (self.has(F_SPRING_TABLE), &self.b.uniform_spring) {
+            t.eval(x)
+        } else if self.has(F_SPRING_TABLE) {
             self.table_eval(p.spring_table, p.spring_table_len, x)
         } else {
             p.spring_rate * x
@@ -162,6 +188,9 @@ impl Kernel<'_> {
             DAMPER_BILINEAR => {
                 let vc = v.max(-p.damper_v_knee).min(p.damper_v_knee);
                 p.damper_c_high * v + (p.damper_c_low - p.damper_c_high) * vc
+            }
+            DAMPER_TABLE if self.b.uniform_damper.is_some() => {
+                self.b.uniform_damper.as_ref().map_or(0.0, |t| t.eval(v))
             }
             kind => {
                 let fs = self.table_eval(p.damper_table, p.damper_table_len, v);
@@ -383,26 +412,24 @@ impl Kernel<'_> {
         self.rec.clear();
     }
 
-    fn words(&self, n: u32, status: u32) -> Vec<u32> {
-        let mut w = vec![0u32; self.b.acc_stride];
-        w[ACC_STEPS] = n;
-        w[ACC_STATUS] = status;
-        w[ACC_SAMPLES] = self.n_samples;
-        w[ACC_LIFTED] = self.n_lifted;
-        w[ACC_BUMP] = self.n_bump;
-        for c in 0..7 {
-            let o = ACC_STATS + 4 * c;
-            w[o] = self.st_min[c].to_bits();
-            w[o + 1] = self.st_max[c].to_bits();
-            w[o + 2] = self.st_sum[c].to_bits();
-            w[o + 3] = self.st_sq[c].to_bits();
+    /// This dispatch's partial sums, as the kernel hands them to `fold_accumulator`.
+    fn partial(&self, n: u32, status: u32) -> ChunkPartial {
+        ChunkPartial {
+            steps: n,
+            status,
+            samples: self.n_samples,
+            lifted: self.n_lifted,
+            bump: self.n_bump,
+            min: self.st_min,
+            max: self.st_max,
+            sum: self.st_sum,
+            sq: self.st_sq,
+            proj: if self.has(F_HARMONIC) {
+                self.proj.clone()
+            } else {
+                Vec::new()
+            },
         }
-        if self.has(F_HARMONIC) {
-            for (i, v) in self.proj.iter().enumerate() {
-                w[ACC_HEAD + i] = v.to_bits();
-            }
-        }
-        w
     }
 }
 
@@ -432,7 +459,9 @@ fn simulate(batch: &Batch, index: usize, job: &Job) -> crate::Result<VariantResu
     {
         k.seg[i] = PhaseState::from_words([sg.phase_hi, sg.phase_lo, sg.d2, sg.d1, sg.d0]);
     }
-    let mut acc = Accumulator::new(p, batch.shader_harmonics);
+    let mut acc = Accumulator::new(job)?;
+    // the variant's accumulator words, as they stay in device memory across dispatches
+    let mut words = vec![0u32; batch.acc_stride];
     let mut y = Y {
         zs: 0.0,
         vs: 0.0,
@@ -448,10 +477,22 @@ fn simulate(batch: &Batch, index: usize, job: &Job) -> crate::Result<VariantResu
     let mut n = 0u32;
     let mut status = 0u32;
     let mut road = (0.0, 0.0);
+    // the sine road of a batch whose every road is one sine: (sin φ, cos φ) by rotation,
+    // re-anchored from the exact phase every SINE_ANCHOR_STEPS steps (the kernel's SINE_ROAD)
+    let sine = batch
+        .sine_road()
+        .then(|| batch.segments[p.segment_first as usize]);
+    let mut sc = (0.0f32, 1.0f32);
     for c in 0..batch.chunks() {
         k.reset_chunk();
         if c == 0 {
-            road = k.road_at(0);
+            road = match &sine {
+                Some(sg) => {
+                    sc = sine_anchor(0, sg);
+                    sine_road(sc, sg)
+                }
+                None => k.road_at(0),
+            };
             if p.sample_start == 0 {
                 k.observe(0, &y, road);
             }
@@ -459,37 +500,59 @@ fn simulate(batch: &Batch, index: usize, job: &Job) -> crate::Result<VariantResu
         let end = (batch.chunk_end(c) as u32).min(p.steps);
         while n < end && status == 0 {
             let j = 2 * n;
-            k.advance_segments(j);
-            let r1 = k.road_at(j + 1);
-            k.advance_segments(j + 1);
-            let r2 = k.road_at(j + 2);
+            let (r1, r2) = match &sine {
+                Some(sg) => {
+                    let s1 = sine_rotate(sc, sg);
+                    sc = sine_rotate(s1, sg);
+                    (sine_road(s1, sg), sine_road(sc, sg))
+                }
+                None => {
+                    k.advance_segments(j);
+                    let r1 = k.road_at(j + 1);
+                    k.advance_segments(j + 1);
+                    (r1, k.road_at(j + 2))
+                }
+            };
             y = k.rk4(j, &y, road, r1, r2);
             road = r2;
             n += 1;
-            let ok = y.zs.abs() < RUNAWAY_DISPLACEMENT
-                && y.zu.abs() < RUNAWAY_DISPLACEMENT
-                && y.vs.abs() < RUNAWAY_VELOCITY
-                && y.vu.abs() < RUNAWAY_VELOCITY
-                && [y.zs, y.vs, y.zu, y.vu, y.fh, y.u]
-                    .iter()
-                    .all(|v| v.is_finite());
-            if !ok {
-                status = 1;
-                break;
+            if let (Some(sg), true) = (&sine, n.is_multiple_of(SINE_ANCHOR_STEPS)) {
+                // the rotation's rounding put back from the exact phase (the kernel does it
+                // after its run of steps, before the state check and the sample)
+                sc = sine_anchor(2 * n, sg);
+                road = sine_road(sc, sg);
             }
-            if n >= p.sample_start && (n - p.sample_start).is_multiple_of(p.decimation) {
-                k.observe(n, &y, road);
+            // the kernel checks the state where a run of steps ends: at a sample, at the
+            // dispatch's end
+            let sample = n >= p.sample_start && (n - p.sample_start).is_multiple_of(p.decimation);
+            let anchored = sine.is_some() && n.is_multiple_of(SINE_ANCHOR_STEPS);
+            if sample || n == end || anchored {
+                let ok = y.zs.abs() < RUNAWAY_DISPLACEMENT
+                    && y.zu.abs() < RUNAWAY_DISPLACEMENT
+                    && y.vs.abs() < RUNAWAY_VELOCITY
+                    && y.vu.abs() < RUNAWAY_VELOCITY
+                    && [y.zs, y.vs, y.zu, y.vu, y.fh, y.u]
+                        .iter()
+                        .all(|v| v.is_finite());
+                if !ok {
+                    status = STATUS_DIVERGED;
+                    break;
+                }
+                if sample {
+                    k.observe(n, &y, road);
+                }
             }
         }
-        let words = k.words(n, status);
-        let rec = k.has(F_RECORD).then_some(&k.rec[..]);
-        acc.add_chunk(index, p, job.dt, &words, rec, batch.chunk_end(c))?;
-        if acc.done(p) {
+        fold_chunk(&mut words, c == 0, &k.partial(n, status));
+        if k.has(F_RECORD) {
+            acc.add_records(index, p, job.dt, k.n_samples, &k.rec)?;
+        }
+        if status != 0 || n >= p.steps {
             break;
         }
     }
     let hist = (batch.hist_stride > 0).then_some(&k.hist[..]);
-    Ok(acc.finish(job, p, hist))
+    acc.finish(index, job, p, &words, hist)
 }
 
 /// The CPU engine that reproduces the GPU shader's f32 arithmetic (multi-threaded).
@@ -503,21 +566,19 @@ impl MirrorF32Engine {
     }
 }
 
-impl super::Engine for MirrorF32Engine {
+impl crate::engine::Engine for MirrorF32Engine {
     fn name(&self) -> String {
         "cpu-f32-mirror".into()
     }
 
     /// Runs a batch in parallel; results in the order of `jobs`.
     fn run(&self, jobs: &[Job]) -> crate::Result<Vec<VariantResult>> {
-        // Welch spectra from the decimated samples, as for the GPU.
-        crate::engine::with_host_spectra(jobs, |jobs| {
-            let batch = Batch::new(jobs)?;
-            jobs.par_iter()
-                .enumerate()
-                .map(|(i, j)| simulate(&batch, i, j))
-                .collect()
-        })
+        // Welch spectra stream from each chunk's samples, as for the GPU (reduce::Accumulator).
+        let batch = Batch::new(jobs, &Schedule::MIRROR)?;
+        jobs.par_iter()
+            .enumerate()
+            .map(|(i, j)| simulate(&batch, i, j))
+            .collect()
     }
 
     fn tabulated_roads(&self) -> bool {
@@ -549,5 +610,35 @@ mod tests {
         assert!(worst < 3e-7, "tanh worst error {worst:e}");
         assert_eq!(tanh_f(12.0), 1.0);
         assert_eq!(tanh_f(-12.0), -1.0);
+    }
+
+    /// Every decimal constant of the shader's math library (`shaders/fmath.wgsl`) is written,
+    /// digits and all, in this mirror: a coefficient changed on one side fails here.
+    #[test]
+    fn the_mirror_has_every_constant_of_the_shaders_math() {
+        let mirror = include_str!("mirror.rs");
+        let code = |src: &'static str| -> String {
+            src.lines()
+                .map(|l| l.split("//").next().unwrap_or(""))
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        let wgsl = code(crate::gpu::pipeline::FMATH_WGSL);
+        let literals: Vec<&str> = wgsl
+            .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+            .map(|t| t.trim_start_matches('-'))
+            .filter(|t| t.contains('.') && t.starts_with(|c: char| c.is_ascii_digit()))
+            .collect();
+        assert!(literals.len() >= 20, "{literals:?}");
+        for lit in literals {
+            // 2π is std's TAU in the mirror
+            if lit == "6.283185307179586" {
+                continue;
+            }
+            assert!(
+                mirror.contains(lit),
+                "{lit} of fmath.wgsl is not in the mirror"
+            );
+        }
     }
 }
