@@ -81,6 +81,48 @@ pub enum Error {
     /// feature the shader does not support (the message says which).
     #[error("GPU: {0}")]
     Gpu(String),
+    /// Another frfsweep process holds the run directory's lock (`frfsweep.lock`, a kernel
+    /// `flock` released when its holder exits, SIGKILL included).
+    #[error("{dir}: in use by another frfsweep process ({holder}); wait for it to finish or give another --out", dir = dir.display())]
+    Locked {
+        /// The run directory.
+        dir: PathBuf,
+        /// `pid N` from the lock file, or why it is unknown.
+        holder: String,
+    },
+    /// A batch file that fails verification (size, CRC-32, order, shape): `--resume`
+    /// recomputes it, `merge` stops on it.
+    #[error("{path}: bad batch file: {reason}", path = path.display())]
+    BadBatch {
+        /// The batch file.
+        path: PathBuf,
+        /// What failed.
+        reason: String,
+    },
+    /// Batches of one run computed, or about to be computed, on engines whose results do not
+    /// mix (another engine family or another precision).
+    #[error("{context}: {recorded} and {now} do not mix in one run ({why}); {hint}")]
+    EngineMismatch {
+        /// Which directory and operation (`DIR: cannot resume`).
+        context: String,
+        /// The engine recorded for the directory's batches.
+        recorded: String,
+        /// The other engine.
+        now: String,
+        /// Which part differs (precision or engine family).
+        why: String,
+        /// What to do instead.
+        hint: String,
+    },
+    /// An output directory that holds an earlier run, given without `--resume` or
+    /// `--overwrite`.
+    #[error("{dir}: holds an earlier frfsweep run ({found}); `--resume` continues it, `--overwrite` replaces it", dir = dir.display())]
+    ReusedOutput {
+        /// The directory.
+        dir: PathBuf,
+        /// Some of the earlier run's files.
+        found: String,
+    },
     /// Anything else with a message.
     #[error("{0}")]
     Other(String),

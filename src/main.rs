@@ -39,6 +39,10 @@ enum Command {
         /// directories with `frfsweep merge`.
         #[arg(long, value_parser = parse_shard)]
         shard: Option<(usize, usize)>,
+        /// Replace an earlier run in the output directory (removes only the files frfsweep
+        /// wrote there); without it such a directory is refused unless --resume.
+        #[arg(long, conflicts_with = "resume")]
+        overwrite: bool,
         /// auto (a hardware GPU when one exists, else the CPU engine), cpu (block engine, SIMD
         /// across variants), cpu-reference (scalar reference engine) or gpu.
         #[arg(long, default_value = "auto")]
@@ -58,9 +62,12 @@ enum Command {
         /// The shard directories (all N of them).
         #[arg(required = true)]
         shards: Vec<PathBuf>,
-        /// The merged run directory.
+        /// The merged run directory (not a shard, nor inside one).
         #[arg(long)]
         out: PathBuf,
+        /// Replace an earlier run in the output directory (the files frfsweep wrote only).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Compare two run directories array by array; exit 1 beyond tolerance.
     Compare {
@@ -225,6 +232,7 @@ fn real_main() -> Result<()> {
             batch_size,
             resume,
             shard,
+            overwrite,
             engine,
         } => {
             let f = load(&file)?;
@@ -239,6 +247,7 @@ fn real_main() -> Result<()> {
                 batch_size,
                 resume,
                 shard: shard.unwrap_or((0, 1)),
+                overwrite,
             };
             install_ctrl_c();
             let s = run::run_on(engine.as_ref(), &f, &opts)
@@ -334,8 +343,12 @@ fn real_main() -> Result<()> {
                 println!("{a}");
             }
         }
-        Command::Merge { shards, out } => {
-            let s = frfsweep::commands::merge::merge(&shards, &out)?;
+        Command::Merge {
+            shards,
+            out,
+            overwrite,
+        } => {
+            let s = frfsweep::commands::merge::merge(&shards, &out, overwrite)?;
             println!(
                 "merged {} shards: {} variants; wrote {}",
                 shards.len(),

@@ -61,7 +61,7 @@ fn resume_after_sigkill_equals_an_uninterrupted_run() {
         .spawn()
         .unwrap();
     let t = Instant::now();
-    while !killed.join("batches").join("batch_000001.npy").exists() {
+    while !killed.join("batches").join("batch_000000010.npy").exists() {
         assert!(t.elapsed() < Duration::from_secs(120), "no batch finished");
         std::thread::sleep(Duration::from_millis(5));
     }
@@ -70,10 +70,7 @@ fn resume_after_sigkill_equals_an_uninterrupted_run() {
     let p = frfsweep::run::store::read_progress(&killed)
         .unwrap()
         .unwrap();
-    assert!(
-        p.finished.len() < p.batches(),
-        "the run finished before it was killed"
-    );
+    assert!(!p.complete(), "the run finished before it was killed");
     assert!(
         !killed.join("manifest.json").exists(),
         "a killed run must not look complete"
@@ -147,7 +144,7 @@ fn merged_shards_equal_the_unsharded_run_and_compare_says_so() {
             s,
             "--quiet",
             "--batch-size",
-            "4",
+            "10",
             "--out",
             &d("whole")
         ])
@@ -161,7 +158,7 @@ fn merged_shards_equal_the_unsharded_run_and_compare_says_so() {
                 s,
                 "--quiet",
                 "--batch-size",
-                "4",
+                "10",
                 "--shard",
                 &shard,
                 "--out",
@@ -215,7 +212,7 @@ fn merged_shards_equal_the_unsharded_run_and_compare_says_so() {
             changed.to_str().unwrap(),
             "--quiet",
             "--batch-size",
-            "4",
+            "10",
             "--shard",
             "1/3",
             "--out",

@@ -1,11 +1,16 @@
 //! `frfsweep merge SHARD_DIR... --out DIR`: joins the directories of `frfsweep run --shard I/N`
-//! into the run directory an unsharded run would have written, refusing shards of different
-//! specs, batch sizes or shard counts, and missing or duplicated shards.
+//! into the run directory an unsharded run would have written.
+//!
+//! Everything is checked before anything is written: the output is none of the shards and
+//! inside none of them; every shard is finished, of one spec, batch size and shard count, and
+//! given once; their batches were computed on engines that mix ([`rundir::check_engines`]); and
+//! every batch file passes verification (size, CRC-32, C order, shape). The shards are only
+//! read (under a shared lock when they have a lock file), the output is locked exclusively.
 
 use crate::error::{Error, Result};
-use crate::run::{self, store, RunSummary};
+use crate::run::{self, rundir, store, RunSummary};
 use crate::sweep::SweepFile;
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 use std::time::Instant;
 
 fn manifest(dir: &Path) -> Result<serde_json::Value> {
@@ -19,17 +24,83 @@ fn manifest(dir: &Path) -> Result<serde_json::Value> {
     serde_json::from_str(&text).map_err(|e| Error::Other(format!("{}: {e}", p.display())))
 }
 
-/// Joins `shards` into `out`.
-pub fn merge(shards: &[PathBuf], out: &Path) -> Result<RunSummary> {
+/// `p` made absolute and free of `.`, `..` and symbolic links, also where its tail does not
+/// exist yet (the part that exists is canonicalized, the rest appended lexically).
+fn resolve(p: &Path) -> Result<PathBuf> {
+    let abs = if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .map_err(|e| Error::io(p, e))?
+            .join(p)
+    };
+    let mut existing = abs.clone();
+    let mut rest: Vec<std::ffi::OsString> = vec![];
+    loop {
+        if let Ok(c) = existing.canonicalize() {
+            let mut out = c;
+            for r in rest.iter().rev() {
+                match Path::new(r).components().next() {
+                    Some(Component::ParentDir) => {
+                        out.pop();
+                    }
+                    Some(Component::CurDir) | None => {}
+                    _ => out.push(r),
+                }
+            }
+            return Ok(out);
+        }
+        match (existing.file_name(), existing.parent()) {
+            (Some(n), Some(parent)) => {
+                rest.push(n.to_os_string());
+                existing = parent.to_path_buf();
+            }
+            _ => {
+                // `..` or the root: keep it for the lexical pass
+                let last = existing.components().next_back();
+                match (last, existing.parent()) {
+                    (Some(c), Some(parent)) => {
+                        rest.push(c.as_os_str().to_os_string());
+                        existing = parent.to_path_buf();
+                    }
+                    _ => return Ok(abs),
+                }
+            }
+        }
+    }
+}
+
+/// Joins `shards` into `out`; `overwrite` replaces an earlier run there (the files frfsweep
+/// wrote only, [`rundir::claim`]).
+pub fn merge(shards: &[PathBuf], out: &Path, overwrite: bool) -> Result<RunSummary> {
     let t0 = Instant::now();
     if shards.is_empty() {
         return Err(Error::Other("give the shard directories to merge".into()));
     }
-    let mut first: Option<store::Progress> = None;
-    let mut seen = Vec::new();
+    // The output must not be a shard nor lie inside one: writing it would destroy the shard.
+    let out_abs = resolve(out)?;
+    for d in shards {
+        let d_abs = resolve(d)?;
+        if out_abs.starts_with(&d_abs) {
+            return Err(Error::Other(format!(
+                "--out {} is {} shard {}: merge into a directory outside every shard",
+                out.display(),
+                if out_abs == d_abs {
+                    "the"
+                } else {
+                    "inside the"
+                },
+                d.display()
+            )));
+        }
+    }
+    let mut locks = vec![];
+    let mut first: Option<(PathBuf, store::Progress)> = None;
+    let mut all: Vec<(PathBuf, store::Progress)> = vec![];
     let mut text = String::new();
     let mut name = String::new();
     for d in shards {
+        locks.push(rundir::lock_shared(d)?);
         let m = manifest(d)?;
         if m["status"] != "shard-complete" {
             return Err(Error::Other(format!(
@@ -40,7 +111,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<RunSummary> {
         }
         let p = store::read_progress(d)?
             .ok_or_else(|| Error::Other(format!("{}: no progress.json", d.display())))?;
-        if let Some(f) = &first {
+        if let Some((fd, f)) = &first {
             let why = if p.spec_hash != f.spec_hash {
                 Some(format!("spec {} differs from {}", p.spec_hash, f.spec_hash))
             } else if p.batch_size != f.batch_size {
@@ -53,6 +124,8 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<RunSummary> {
                     "it is one of {} shards, not {}",
                     p.shard.1, f.shard.1
                 ))
+            } else if p.layout != f.layout || p.variants != f.variants {
+                Some("its batch layout differs".into())
             } else {
                 None
             };
@@ -62,72 +135,128 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<RunSummary> {
                     d.display()
                 )));
             }
+            if let (Some(a), Some(b)) = (f.finished.first(), p.finished.first()) {
+                rundir::check_engines(
+                    &format!(
+                        "cannot merge {} (computed on {}) with {}",
+                        d.display(),
+                        b.engine,
+                        fd.display()
+                    ),
+                    (&a.engine, &a.precision),
+                    (&b.engine, &b.precision),
+                    "rerun the shard",
+                )?;
+            }
         } else {
             text = m["spec_text"].as_str().unwrap_or_default().to_string();
             name = m["spec_file"].as_str().unwrap_or("merged").to_string();
         }
-        if seen.contains(&p.shard.0) {
+        if all.iter().any(|(_, q)| q.shard.0 == p.shard.0) {
             return Err(Error::Other(format!(
                 "{}: shard {} given twice",
                 d.display(),
                 p.shard.0
             )));
         }
-        for b in p.my_batches() {
-            if !p.finished.contains(&b) || !store::batch_path(d, b).exists() {
-                return Err(Error::Other(format!(
-                    "{}: batch {b} is not finished",
-                    d.display()
-                )));
-            }
+        let want = store::shard_range(p.variants, p.shard);
+        if p.range != (want.start, want.end) || !p.complete() {
+            return Err(Error::Other(format!(
+                "{}: shard {}/{} does not hold variants {}..{} in finished batches",
+                d.display(),
+                p.shard.0,
+                p.shard.1,
+                want.start,
+                want.end
+            )));
         }
-        seen.push(p.shard.0);
-        first.get_or_insert(p);
+        if first.is_none() {
+            first = Some((d.clone(), p.clone()));
+        }
+        all.push((d.clone(), p));
     }
-    let f = first.expect("at least one shard");
-    let missing: Vec<usize> = (0..f.shard.1).filter(|i| !seen.contains(i)).collect();
+    let (fd, f) = first.expect("at least one shard");
+    let missing: Vec<usize> = (0..f.shard.1)
+        .filter(|i| !all.iter().any(|(_, p)| p.shard.0 == *i))
+        .collect();
     if !missing.is_empty() {
         return Err(Error::Other(format!(
             "shards {missing:?} of {} are missing",
             f.shard.1
         )));
     }
+    // Every batch against the first shard's engine (shards of one engine may still hold
+    // batches of another after a GPU fallback), and every batch file verified.
     let file = SweepFile::parse(&name, &text)?;
     if crate::run::writer::spec_hash(&file.source.text) != f.spec_hash {
         return Err(Error::Other(
             "the shards' spec text does not match their hash".into(),
         ));
     }
-    crate::run::writer::prepare(out)?;
+    let (_, freqs) = run::layout(&file)?;
+    let reference = all
+        .iter()
+        .flat_map(|(_, p)| p.finished.first())
+        .next()
+        .cloned();
+    for (d, p) in &all {
+        for b in &p.finished {
+            if let Some(r) = &reference {
+                rundir::check_engines(
+                    &format!(
+                        "cannot merge {}: variants {}..{} were computed on {}",
+                        d.display(),
+                        b.start,
+                        b.end,
+                        b.engine
+                    ),
+                    (&r.engine, &r.precision),
+                    (&b.engine, &b.precision),
+                    "rerun the shard",
+                )?;
+            }
+            store::read_batch(d, b, &p.layout, &freqs)?;
+        }
+    }
+    let _ = fd;
+    let _lock = rundir::lock(out)?;
+    rundir::claim(out, overwrite, true)?;
     std::fs::create_dir_all(out.join("batches")).map_err(|e| Error::io(out, e))?;
-    for d in shards {
-        for entry in std::fs::read_dir(d.join("batches")).map_err(|e| Error::io(d, e))? {
-            let e = entry.map_err(|e| Error::io(d, e))?;
-            let to = out.join("batches").join(e.file_name());
-            std::fs::copy(e.path(), &to).map_err(|err| Error::io(&to, err))?;
+    let mut finished = vec![];
+    for (d, p) in &all {
+        for b in &p.finished {
+            let from = store::batch_path(d, b.start);
+            let to = store::batch_path(out, b.start);
+            let bytes = std::fs::read(&from).map_err(|e| Error::io(&from, e))?;
+            crate::output::write_atomic(&to, |w| std::io::Write::write_all(w, &bytes))?;
+            finished.push(b.clone());
         }
         for entry in std::fs::read_dir(d).map_err(|e| Error::io(d, e))? {
             let e = entry.map_err(|e| Error::io(d, e))?;
             let n = e.file_name().to_string_lossy().into_owned();
             if n.starts_with("history_") && n.ends_with(".csv") {
                 let to = out.join(&n);
-                std::fs::copy(e.path(), &to).map_err(|err| Error::io(&to, err))?;
+                let bytes = std::fs::read(e.path()).map_err(|err| Error::io(e.path(), err))?;
+                crate::output::write_atomic(&to, |w| std::io::Write::write_all(w, &bytes))?;
             }
         }
     }
-    let progress = store::Progress {
-        shard: (0, 1),
-        finished: (0..f.batches()).collect(),
-        ..f
-    };
+    let mut progress = store::Progress::new(
+        f.spec_hash.clone(),
+        f.variants,
+        f.batch_size,
+        (0, 1),
+        f.layout,
+    );
+    progress.finished = finished;
     store::write_progress(out, &progress)?;
-    let (_, freqs) = run::layout(&file)?;
+    drop(locks);
     run::assemble(
         out,
         &file,
         &progress,
         &freqs,
-        0.0,
+        run::Invocation::default(),
         std::time::SystemTime::now(),
         t0,
     )

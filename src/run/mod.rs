@@ -4,6 +4,7 @@
 pub mod figures;
 pub mod progress;
 pub mod results;
+pub mod rundir;
 pub mod store;
 pub mod validation;
 pub mod writer;
@@ -30,8 +31,11 @@ pub struct RunOptions {
     pub batch_size: usize,
     /// Continue a run directory from its last finished batch.
     pub resume: bool,
-    /// Run only shard `I` of `N` (batches with index mod N = I).
+    /// Run only shard `I` of `N`: variants `[I·V/N, (I+1)·V/N)` ([`store::shard_range`]).
     pub shard: (usize, usize),
+    /// Replace an earlier run in the output directory (only the files frfsweep wrote are
+    /// removed); without it such a directory is refused unless `resume`.
+    pub overwrite: bool,
 }
 
 impl Default for RunOptions {
@@ -42,6 +46,7 @@ impl Default for RunOptions {
             batch_size: 4096,
             resume: false,
             shard: (0, 1),
+            overwrite: false,
         }
     }
 }
@@ -57,9 +62,16 @@ pub struct RunSummary {
     pub diverged: usize,
     /// RK4 steps over all variants.
     pub variant_steps: u64,
-    /// Integration wall time (s).
+    /// Integration wall time (s) of every batch of the run, over every invocation (a resumed
+    /// run) and every shard (a merged one).
     pub integrate_seconds: f64,
-    /// Whole run wall time (s).
+    /// RK4 steps integrated by this invocation (0 when it only assembled).
+    pub variant_steps_this_invocation: u64,
+    /// Integration wall time of this invocation (s).
+    pub integrate_seconds_this_invocation: f64,
+    /// Batches recomputed because their file failed verification.
+    pub recomputed: Vec<PathBuf>,
+    /// This invocation's wall time (s).
     pub total_seconds: f64,
     /// Agreement with the analytic FRF, when the model is linear.
     pub validation: Option<validation::Validation>,
@@ -197,9 +209,21 @@ pub fn run(file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
     run_on(engine.as_ref(), file, opts)
 }
 
+/// What one invocation computed: its share of a run's compute.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Invocation {
+    /// Batches computed.
+    pub batches: usize,
+    /// RK4 steps integrated.
+    pub variant_steps: u64,
+    /// Integration wall time (s).
+    pub integrate_seconds: f64,
+}
+
 /// Runs a sweep file on `engine`: batch by batch, each finished batch written atomically and
-/// recorded (so `--resume` continues after a kill and `--shard I/N` runs a share), then the run
-/// directory assembled from the batch files.
+/// recorded with its engine, precision and checksum (so `--resume` continues after a kill and
+/// `--shard I/N` runs a share of the variants), then the run directory assembled from the
+/// batch files. The directory is locked ([`rundir::lock`]) for the whole run.
 pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
     let t0 = Instant::now();
     let started = std::time::SystemTime::now();
@@ -211,20 +235,28 @@ pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Resul
             "--shard {shard}/{of}: need 0 <= I < N"
         )));
     }
-    let fresh = store::Progress {
-        spec_hash: writer::spec_hash(&file.source.text),
-        variants: file.len(),
-        batch_size: opts.batch_size.max(1),
-        shard: opts.shard,
+    let _lock = rundir::lock(&dir)?;
+    let fresh = store::Progress::new(
+        writer::spec_hash(&file.source.text),
+        file.len(),
+        opts.batch_size,
+        opts.shard,
         layout,
-        engine: engine.name(),
-        finished: vec![],
+    );
+    let file_precision = match file.spec.integration.precision {
+        crate::engine::Precision::F64 => "f64",
+        crate::engine::Precision::F32 => "f32",
     };
+    let engine_now = engine.name();
+    let precision_now = rundir::precision_of(&engine_now, file_precision);
+    let mut recomputed = vec![];
     let mut progress = match (opts.resume, store::read_progress(&dir)?) {
         (true, Some(p)) => {
             let same = p.spec_hash == fresh.spec_hash
+                && p.variants == fresh.variants
                 && p.batch_size == fresh.batch_size
                 && p.shard == fresh.shard
+                && p.range == fresh.range
                 && p.layout == fresh.layout;
             if !same {
                 return Err(Error::Other(format!(
@@ -233,118 +265,156 @@ pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Resul
                     fresh.spec_hash, fresh.batch_size, fresh.shard.0, fresh.shard.1
                 )));
             }
+            for b in &p.finished {
+                rundir::check_engines(
+                    &format!("{}: cannot resume on {engine_now}", dir.display()),
+                    (&b.engine, &b.precision),
+                    (&engine_now, &precision_now),
+                    "resume it",
+                )?;
+            }
             let mut p = p;
-            p.finished.retain(|&b| store::batch_path(&dir, b).exists());
+            let mut good = vec![];
+            for b in std::mem::take(&mut p.finished) {
+                match store::read_batch(&dir, &b, &p.layout, &freqs) {
+                    Ok(_) => good.push(b),
+                    Err(e) => {
+                        if !opts.quiet {
+                            eprintln!("{e}; recomputing variants {}..{}", b.start, b.end);
+                        }
+                        recomputed.push(store::batch_path(&dir, b.start));
+                    }
+                }
+            }
+            p.finished = good;
             p
         }
-        (true, None) => {
-            if !opts.quiet {
+        (resume, _) => {
+            if resume && !opts.quiet {
                 eprintln!("{}: nothing to resume, starting afresh", dir.display());
             }
-            writer::prepare(&dir)?;
-            fresh
-        }
-        (false, _) => {
-            writer::prepare(&dir)?;
+            rundir::claim(&dir, opts.overwrite, opts.quiet)?;
             fresh
         }
     };
+    let todo = progress.todo();
+    if !todo.is_empty() {
+        // The directory changes: it must not look complete until it is assembled again.
+        let m = dir.join("manifest.json");
+        if m.exists() {
+            std::fs::remove_file(&m).map_err(|e| Error::io(&m, e))?;
+        }
+    }
     store::write_progress(&dir, &progress)?;
-    let todo: Vec<usize> = progress
-        .my_batches()
-        .into_iter()
-        .filter(|b| !progress.finished.contains(b))
-        .collect();
-    let total_variants: usize = progress
-        .my_batches()
-        .iter()
-        .map(|&b| progress.range(b).len())
-        .sum();
-    let mut done_variants =
-        total_variants - todo.iter().map(|&b| progress.range(b).len()).sum::<usize>();
+    let total_variants = progress.len();
+    let mut done_variants = total_variants - todo.iter().map(|r| r.len()).sum::<usize>();
     let mut bar = progress::Bar::new(&file.spec.name, total_variants, done_variants, opts.quiet);
     let record: std::collections::HashSet<usize> =
         file.spec.outputs.record.iter().copied().collect();
     let mut roads = RoadCache::default();
-    let mut integrate_seconds = 0.0;
-    let mut steps_run: u64 = 0;
+    let mut this = Invocation::default();
     STOP.store(false, Ordering::SeqCst);
-    for b in todo {
+    for (k, range) in todo.iter().enumerate() {
         if STOP.load(Ordering::SeqCst) {
             bar.finish();
             return Err(Error::Interrupted {
                 dir: dir.clone(),
                 done: progress.finished.len(),
-                total: progress.my_batches().len(),
+                total: progress.finished.len() + todo.len() - k,
             });
         }
-        let range = progress.range(b);
         let t = Instant::now();
         let metrics = run_batch(engine, file, range.clone(), &record, &mut roads)?;
-        integrate_seconds += t.elapsed().as_secs_f64();
+        let seconds = t.elapsed().as_secs_f64();
+        // After the batch: an engine that falls back says so in its name from then on.
+        let name = engine.name();
         for (k, v) in metrics.iter().enumerate() {
             if let Some(h) = &v.history {
                 writer::write_history(&dir, range.start + k, h)?;
             }
         }
-        store::write_batch(&dir, b, &progress.layout, &metrics)?;
-        progress.finished.push(b);
-        store::write_progress(&dir, &progress)?;
+        let (bytes, crc32) = store::write_batch(&dir, range.start, &progress.layout, &metrics)?;
         let steps: u64 = metrics.iter().map(|v| v.steps).sum();
-        steps_run += steps;
+        progress.finished.push(store::BatchRecord {
+            start: range.start,
+            end: range.end,
+            precision: rundir::precision_of(&name, file_precision),
+            engine: name,
+            bytes,
+            crc32,
+            seconds,
+            variant_steps: steps,
+        });
+        store::write_progress(&dir, &progress)?;
+        this.batches += 1;
+        this.variant_steps += steps;
+        this.integrate_seconds += seconds;
         done_variants += metrics.len();
         bar.batch(
             done_variants,
             steps as f64 * file.spec.integration.dt,
-            steps_run,
-            integrate_seconds,
+            this.variant_steps,
+            this.integrate_seconds,
         );
     }
     bar.finish();
     if of > 1 {
-        writer::write_shard_manifest(&dir, file, &progress, started)?;
+        writer::write_shard_manifest(&dir, file, &progress, this, started)?;
+        let (seconds, steps) = progress.compute();
         return Ok(RunSummary {
             out_dir: dir,
             variants: total_variants,
             diverged: 0,
-            variant_steps: steps_run,
-            integrate_seconds,
+            variant_steps: steps,
+            integrate_seconds: seconds,
+            variant_steps_this_invocation: this.variant_steps,
+            integrate_seconds_this_invocation: this.integrate_seconds,
+            recomputed,
             total_seconds: t0.elapsed().as_secs_f64(),
             validation: None,
         });
     }
-    assemble(
-        &dir,
-        file,
-        &progress,
-        &freqs,
-        integrate_seconds,
-        started,
-        t0,
-    )
+    let s = assemble(&dir, file, &progress, &freqs, this, started, t0)?;
+    Ok(RunSummary { recomputed, ..s })
 }
 
-/// Builds the run directory from the batch files of `progress` (every batch present).
+/// Builds the run directory from the batch files of `progress` (every variant covered by a
+/// verified batch); `this` is what the calling invocation computed.
 pub fn assemble(
     dir: &Path,
     file: &SweepFile,
     progress: &store::Progress,
     freqs: &[f64],
-    integrate_seconds: f64,
+    this: Invocation,
     started: std::time::SystemTime,
     t0: Instant,
 ) -> Result<RunSummary> {
+    if !progress.complete() || progress.range != (0, progress.variants) {
+        return Err(Error::Other(format!(
+            "{}: the finished batches do not cover variants 0..{} exactly",
+            dir.display(),
+            progress.variants
+        )));
+    }
+    let batches = progress.sorted();
     let mut variants = Vec::with_capacity(progress.variants);
-    for b in 0..progress.batches() {
+    for b in &batches {
         variants.extend(store::read_batch(dir, b, &progress.layout, freqs)?);
     }
     let plans = plans(file)?;
+    let mut engines: Vec<String> = vec![];
+    for b in &batches {
+        if !engines.contains(&b.engine) {
+            engines.push(b.engine.clone());
+        }
+    }
+    let (integrate_seconds, _) = progress.compute();
     let res = SweepResults {
         responses: plans[0].responses.clone(),
         histogram_edges: plans[0]
             .histogram
             .map(|(n, lo, hi)| crate::observe::Histogram::new(n, lo, hi).edges()),
-        engine: progress.engine.clone(),
+        engine: engines.join(", "),
         integrate_seconds,
         variants,
         plans,
@@ -359,10 +429,24 @@ pub fn assemble(
             .count(),
         variant_steps: res.variants.iter().map(|v| v.steps).sum(),
         integrate_seconds,
+        variant_steps_this_invocation: this.variant_steps,
+        integrate_seconds_this_invocation: this.integrate_seconds,
+        recomputed: vec![],
         total_seconds: 0.0,
         validation: validation::against_analytic(&res.plans, &res, file.spec.outputs.compare_band),
     };
-    writer::write(dir, file, &res, summary.validation.as_ref(), started, t0)?;
+    writer::write(
+        dir,
+        file,
+        &res,
+        summary.validation.as_ref(),
+        &writer::Accounting {
+            batches: &batches,
+            this,
+        },
+        started,
+        t0,
+    )?;
     Ok(RunSummary {
         total_seconds: t0.elapsed().as_secs_f64(),
         ..summary

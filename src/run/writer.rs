@@ -42,13 +42,60 @@ pub fn write_history(dir: &Path, i: usize, h: &[crate::model::ResponseSample]) -
     write_csv(&dir.join(format!("history_{i}.csv")), &header, rows)
 }
 
+/// What the manifest says about where the run's compute came from.
+#[derive(Debug, Clone, Copy)]
+pub struct Accounting<'a> {
+    /// Every batch of the run, in variant order.
+    pub batches: &'a [super::store::BatchRecord],
+    /// What the writing invocation computed itself.
+    pub this: super::Invocation,
+}
+
+/// The per-batch record and engine summary of a manifest.
+fn batch_json(batches: &[super::store::BatchRecord]) -> (serde_json::Value, serde_json::Value) {
+    let mut engines: Vec<(String, String, usize, usize)> = vec![];
+    for b in batches {
+        match engines
+            .iter_mut()
+            .find(|e| e.0 == b.engine && e.1 == b.precision)
+        {
+            Some(e) => {
+                e.2 += 1;
+                e.3 += b.end - b.start;
+            }
+            None => engines.push((b.engine.clone(), b.precision.clone(), 1, b.end - b.start)),
+        }
+    }
+    (
+        json!(engines
+            .iter()
+            .map(|e| json!({"engine": e.0, "precision": e.1, "batches": e.2, "variants": e.3}))
+            .collect::<Vec<_>>()),
+        json!(batches
+            .iter()
+            .map(|b| json!({
+                "variants": [b.start, b.end],
+                "engine": b.engine,
+                "precision": b.precision,
+                "crc32": b.crc32,
+                "integrate_seconds": b.seconds,
+                "variant_steps": b.variant_steps,
+            }))
+            .collect::<Vec<_>>()),
+    )
+}
+
 /// The manifest of a finished shard: what `frfsweep merge` checks before joining shards.
 pub fn write_shard_manifest(
     dir: &Path,
     file: &SweepFile,
     p: &super::store::Progress,
+    this: super::Invocation,
     started: SystemTime,
 ) -> Result<()> {
+    let batches = p.sorted();
+    let (engines, batch_list) = batch_json(&batches);
+    let (seconds, steps) = p.compute();
     let m = json!({
         "status": "shard-complete",
         "name": file.spec.name,
@@ -56,16 +103,42 @@ pub fn write_shard_manifest(
         "spec_hash": p.spec_hash,
         "spec_text": file.source.text,
         "crate_version": env!("CARGO_PKG_VERSION"),
-        "engine": p.engine,
+        "engine": engines_text(&batches),
+        "engines": engines,
         "shard": [p.shard.0, p.shard.1],
+        "shard_variants": [p.range.0, p.range.1],
         "batch_size": p.batch_size,
         "variants": p.variants,
-        "batches": p.my_batches(),
+        "batches": batch_list,
+        "integrate_seconds": seconds,
+        "variant_steps": steps,
+        "this_invocation": invocation_json(this),
         "started": humantime::format_rfc3339_seconds(started).to_string(),
         "ended": humantime::format_rfc3339_seconds(SystemTime::now()).to_string(),
     });
     let text = serde_json::to_string_pretty(&m).map_err(|e| Error::Other(e.to_string()))?;
     write_string(&dir.join("manifest.json"), &text)
+}
+
+/// The distinct engines of `batches`, comma-separated (one name for a one-engine run).
+fn engines_text(batches: &[super::store::BatchRecord]) -> String {
+    let mut names: Vec<&str> = vec![];
+    for b in batches {
+        if !names.contains(&b.engine.as_str()) {
+            names.push(&b.engine);
+        }
+    }
+    names.join(", ")
+}
+
+fn invocation_json(this: super::Invocation) -> serde_json::Value {
+    json!({
+        "batches": this.batches,
+        "variant_steps": this.variant_steps,
+        "integrate_seconds": this.integrate_seconds,
+        "variant_steps_per_second": (this.batches > 0)
+            .then(|| this.variant_steps as f64 / this.integrate_seconds.max(1e-9)),
+    })
 }
 
 /// FNV-1a 64-bit hash (hex) of a text: identifies the spec a run came from.
@@ -96,6 +169,7 @@ pub fn write(
     file: &SweepFile,
     res: &SweepResults,
     validation: Option<&super::validation::Validation>,
+    acct: &Accounting,
     started: SystemTime,
     t0: Instant,
 ) -> Result<()> {
@@ -334,6 +408,7 @@ pub fn write(
         .map(|(i, _)| i)
         .collect();
     let eq = file.plan(0)?.car.system()?.equilibrium;
+    let (engines, batch_list) = batch_json(acct.batches);
     let manifest = json!({
         "status": "complete",
         "name": file.spec.name,
@@ -343,6 +418,8 @@ pub fn write(
         "spec_text": file.source.text,
         "crate_version": env!("CARGO_PKG_VERSION"),
         "engine": res.engine,
+        "engines": engines,
+        "batches": batch_list,
         "started": humantime::format_rfc3339_seconds(started).to_string(),
         "ended": humantime::format_rfc3339_seconds(ended).to_string(),
         "integrate_seconds": res.integrate_seconds,
@@ -354,6 +431,8 @@ pub fn write(
         "responses": res.responses.iter().map(|r| json!({"name": r.name(), "unit": r.unit(), "frf_unit": r.frf_unit()})).collect::<Vec<_>>(),
         "variant_steps": steps,
         "variant_steps_per_second": steps as f64 / res.integrate_seconds.max(1e-9),
+        "throughput_covers": "every batch of the run: integrate_seconds and variant_steps sum all batches, over every invocation of a resumed run and every shard of a merged one",
+        "this_invocation": invocation_json(acct.this),
         "diverged_variants": diverged,
         "equilibrium_variant_0": eq,
         "conventions": {
