@@ -33,23 +33,31 @@ impl Isa {
         Isa::Portable
     }
 
-    /// Whether this CPU can run it.
+    /// The target features its kernel is compiled with: the very string of its trampoline's
+    /// `target_feature` attribute (both come from one literal in [`target!`]), so the
+    /// run-time check below cannot miss one. Empty for [`Isa::Portable`].
+    pub fn features(self) -> &'static str {
+        match self {
+            Isa::Portable => "",
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => Avx2::FEATURES,
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => Avx512::FEATURES,
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => "",
+        }
+    }
+
+    /// Whether this CPU can run it: every feature of [`Isa::features`] is detected (a feature
+    /// [`detected`] does not know counts as missing).
     pub fn supported(self) -> bool {
         match self {
             Isa::Portable => true,
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => {
-                std::arch::is_x86_feature_detected!("avx2")
-                    && std::arch::is_x86_feature_detected!("fma")
-            }
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx512 => {
-                std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                    && std::arch::is_x86_feature_detected!("avx512dq")
-                    && std::arch::is_x86_feature_detected!("avx512bw")
-                    && std::arch::is_x86_feature_detected!("fma")
-            }
+            _ => self
+                .features()
+                .split(',')
+                .all(|f| detected(f.trim()) == Some(true)),
             #[cfg(not(target_arch = "x86_64"))]
             _ => false,
         }
@@ -63,6 +71,24 @@ impl Isa {
             Isa::Avx512 => "avx512",
         }
     }
+}
+
+/// Whether this CPU has the target feature `name` (`None`: a name this function does not
+/// know, which [`Isa::supported`] treats as missing; a test holds every enabled feature known).
+#[cfg(target_arch = "x86_64")]
+pub fn detected(name: &str) -> Option<bool> {
+    macro_rules! known {
+        ($($f:tt),* $(,)?) => {
+            match name {
+                $($f => Some(std::arch::is_x86_feature_detected!($f)),)*
+                _ => None,
+            }
+        };
+    }
+    known!(
+        "sse2", "sse3", "ssse3", "sse4.1", "sse4.2", "popcnt", "avx", "avx2", "fma", "f16c",
+        "bmi1", "bmi2", "lzcnt", "avx512f", "avx512vl", "avx512dq", "avx512bw", "avx512cd",
+    )
 }
 
 /// Compile-time face of an instruction set: the entry into the kernel compiled for it.
@@ -118,6 +144,12 @@ macro_rules! target {
         #[cfg(target_arch = "x86_64")]
         #[doc = concat!("[`", stringify!($isa), "`].")]
         pub struct $name;
+
+        #[cfg(target_arch = "x86_64")]
+        impl $name {
+            /// The features its trampoline enables (and [`Isa::supported`] checks).
+            pub const FEATURES: &'static str = $features;
+        }
 
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
@@ -212,5 +244,50 @@ pub fn span<T: Target, S: Simd, D: Simd<E = f64>, const N: usize>(
         (true, true, false, _) => go!(true, true, false, true),
         (true, false, true, _) => go!(true, false, true, true),
         (true, true, true, _) => go!(true, true, true, true),
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_enabled_feature_is_checked_at_run_time() {
+        for isa in [Isa::Avx2, Isa::Avx512] {
+            let features: Vec<&str> = isa.features().split(',').map(str::trim).collect();
+            for f in ["bmi1", "bmi2", "lzcnt", "popcnt", "fma", "avx2"] {
+                assert!(features.contains(&f), "{}: {f} missing", isa.name());
+            }
+            for f in &features {
+                let d = detected(f);
+                assert!(
+                    d.is_some(),
+                    "{}: {f} is enabled but never checked",
+                    isa.name()
+                );
+            }
+            let all = features.iter().all(|f| detected(f) == Some(true));
+            assert_eq!(isa.supported(), all, "{}", isa.name());
+        }
+        assert!(Isa::Avx512.features().contains("avx512bw"));
+        assert_eq!(detected("avx512-made-up"), None);
+    }
+
+    #[test]
+    fn the_trampolines_enable_only_the_checked_list() {
+        // Every `#[target_feature]` of this file is the one in `target!`, fed by the same
+        // literal as `FEATURES`; a hand-written list elsewhere would drift from the check.
+        let src = include_str!("isa.rs");
+        let attr = concat!("#[target_", "feature(enable = ");
+        let uses: Vec<&str> = src
+            .match_indices(attr)
+            .map(|(i, _)| src[i + attr.len()..].split(')').next().unwrap_or(""))
+            .collect();
+        assert_eq!(uses, vec!["$features"], "{uses:?}");
+        let kernel = include_str!("kernel.rs");
+        let lanes = include_str!("lanes.rs");
+        for (name, text) in [("kernel.rs", kernel), ("lanes.rs", lanes)] {
+            assert!(!text.contains(attr), "{name} enables features of its own");
+        }
     }
 }
