@@ -44,6 +44,24 @@ pub enum Error {
         /// Which configuration gave the stiffest mode.
         what: String,
     },
+    /// Every variant of a run diverged: nothing to write but the divergence times.
+    #[error("{file}{line}: `integration.dt`: all {variants} variants diverged (the first at t = {first:.4} s, the last at {last:.4} s), so there is nothing to plot or compare: dt = {dt} s is below the linear stability limit {limit:.3e} s that `check` tests, so the motion reached a stiffer state than the one checked (a progressive bump stop or hard limit far from static equilibrium, a very large excitation); lower integration.dt or soften the stop", line = line.map(|l| format!(":{l}")).unwrap_or_default())]
+    AllDiverged {
+        /// The sweep file.
+        file: String,
+        /// Line of `dt`.
+        line: Option<usize>,
+        /// Variants run.
+        variants: usize,
+        /// Earliest divergence time (s).
+        first: f64,
+        /// Latest divergence time (s).
+        last: f64,
+        /// The time step (s).
+        dt: f64,
+        /// The stability limit the check applied (s).
+        limit: f64,
+    },
     /// The physics cannot be set up.
     #[error(transparent)]
     Model(#[from] crate::model::ModelError),

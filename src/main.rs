@@ -30,8 +30,12 @@ enum Command {
         #[arg(long)]
         quiet: bool,
         /// Variants per batch (memory grows with it; batches are the unit of --resume).
-        #[arg(long, default_value_t = 4096)]
+        #[arg(long, default_value_t = 4096, value_parser = parse_batch_size)]
         batch_size: usize,
+        /// Run even beyond the soft limits that `check` reports (memory over what is
+        /// available, more than 1e14 RK4 steps in all).
+        #[arg(long)]
+        allow_large: bool,
         /// Continue an interrupted run in the output directory from its last finished batch.
         #[arg(long)]
         resume: bool,
@@ -52,6 +56,12 @@ enum Command {
     Check {
         /// Sweep file (TOML); the embedded default when omitted.
         file: Option<PathBuf>,
+        /// Variants per batch the estimate assumes (as `run --batch-size`).
+        #[arg(long, default_value_t = 4096, value_parser = parse_batch_size)]
+        batch_size: usize,
+        /// Report the soft limits (memory, RK4 steps in all) without refusing the file.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Join the directories of `run --shard I/N` into one run directory.
     Merge {
@@ -140,6 +150,14 @@ enum Command {
     },
 }
 
+fn parse_batch_size(s: &str) -> std::result::Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(0) => Err("must be at least 1 (variants per batch)".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!("\"{s}\": {e}")),
+    }
+}
+
 fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
     let (i, n) = s
         .split_once('/')
@@ -226,8 +244,12 @@ fn real_main() -> Result<()> {
             resume,
             shard,
             engine,
+            allow_large,
         } => {
             let f = load(&file)?;
+            let threads = rayon::current_num_threads();
+            frfsweep::sweep::budget::estimate(&f, batch_size, threads)?
+                .refuse(&f, &frfsweep::sweep::budget::Limits::here(allow_large))?;
             let (engine, notice) =
                 frfsweep::engine::select::select(engine, f.spec.integration.precision)?;
             if !quiet {
@@ -274,11 +296,18 @@ fn real_main() -> Result<()> {
                 );
             }
         }
-        Command::Check { file } => {
+        Command::Check {
+            file,
+            batch_size,
+            allow_large,
+        } => {
+            use frfsweep::sweep::budget;
+            let t = std::time::Instant::now();
             let f = load(&file)?;
-            let plans = run::plans(&f)?;
-            let steps: u64 = plans.iter().map(|p| p.steps).sum();
-            let p0 = &plans[0];
+            let est = budget::estimate(&f, batch_size, rayon::current_num_threads())?;
+            let limits = budget::Limits::here(allow_large);
+            est.refuse(&f, &limits)?;
+            let p0 = f.plan(0)?;
             let eq = p0.solved.system.equilibrium;
             let st = p0.solved.stiffest;
             println!("{}: ok", f.source.name);
@@ -293,10 +322,19 @@ fn real_main() -> Result<()> {
                 );
             }
             println!(
-                "  RK4 steps       {steps} in all ({:.3e}), {} .. {} per variant",
-                steps as f64,
-                plans.iter().map(|p| p.steps).min().unwrap_or(0),
-                plans.iter().map(|p| p.steps).max().unwrap_or(0)
+                "  RK4 steps       {} {:.3e} in all, {} .. {} per variant{}",
+                if est.exact { "exactly" } else { "about" },
+                est.steps_total,
+                est.steps_min,
+                est.steps_max,
+                if est.exact {
+                    String::new()
+                } else {
+                    format!(
+                        " ({} plans built and checked: the grid's corners and a random sample)",
+                        est.plans_built
+                    )
+                }
             );
             println!(
                 "  time step       {} s; stable below {:.3e} s (|lambda|max {:.1} rad/s)",
@@ -315,13 +353,27 @@ fn real_main() -> Result<()> {
                     b.gap - eq.spring_compression
                 );
             }
-            let batch = RunOptions::default().batch_size;
-            let mem = frfsweep::run::memory_estimate(&f, &plans, batch);
             println!(
-                "  memory          about {:.1} MiB (batches of {} variants)",
-                mem as f64 / (1 << 20) as f64,
-                batch.min(f.len())
+                "  memory          about {} (batches of {} variants: {} integrating, {} assembling){}",
+                budget::bytes(est.memory()),
+                est.batch.min(f.len()),
+                budget::bytes(est.integrate_bytes),
+                budget::bytes(est.assemble_bytes),
+                limits
+                    .memory
+                    .map(|m| format!("; {} available", budget::bytes(m as u128)))
+                    .unwrap_or_default()
             );
+            println!(
+                "  time            about {} at {:.0e} variant-steps/s on {} threads (assumed)",
+                budget::duration(est.seconds),
+                budget::ASSUMED_STEPS_PER_THREAD * est.threads as f64,
+                est.threads
+            );
+            for e in est.exceeded(&f, &limits) {
+                println!("  OVER A LIMIT (--allow-large): {e}");
+            }
+            println!("  checked in      {:.3} s", t.elapsed().as_secs_f64());
         }
         Command::Default => print!("{}", frfsweep::sweep::DEFAULT_SWEEP),
         Command::Study(c) => frfsweep::study::cli::dispatch(c)?,

@@ -135,7 +135,7 @@ fn unsorted_damper_velocities() {
     );
     let e = err_of(&text);
     assert!(
-        e.contains("`damper.rebound.force`") && e.contains("strictly increase"),
+        e.contains("`damper.rebound.velocity`") && e.contains("strictly increase"),
         "{e}"
     );
 }
@@ -249,14 +249,14 @@ fn unknown_axis_parameter() {
 fn negative_amplitude_from_an_axis() {
     let text = linear_sweep(
         SINE,
-        "[[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [0.01, -0.02]\n",
+        "[[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [-0.02, 0.01]\n",
     );
     let e = err_of(&text);
     assert!(
         e.contains("`excitation.amplitude`") && e.contains("positive (got -0.02)"),
         "{e}"
     );
-    assert!(e.contains("variant 1"), "{e}");
+    assert!(e.contains("variant 0"), "{e}");
 }
 
 #[test]
@@ -292,4 +292,377 @@ fn hard_limit_inside_the_bump_stop_gap() {
         e.contains("`spring.hard_limit.compression`") && e.contains("beyond the bump-stop gap"),
         "{e}"
     );
+}
+
+/// `err_of`, and the message names `bad.toml:LINE` where LINE is the first line holding
+/// `needle`.
+fn err_at(text: &str, needle: &str) -> String {
+    let e = err_of(text);
+    let want = format!("bad.toml:{}:", line_of(text, needle));
+    assert!(e.contains(&want), "wanted {want} in: {e}");
+    e
+}
+
+const AXIS_F: &str = "[[axis]]\nparameter = \"excitation.frequency\"\n";
+
+#[test]
+fn a_table_written_as_an_array_is_refused() {
+    // read by position, this would swap the masses
+    let text = base().replace(
+        "[vehicle]\nsprung_mass = 300.0\nunsprung_mass = 40.0\n",
+        "vehicle = [40.0, 300.0]\n",
+    );
+    let e = err_at(&text, "vehicle = [");
+    assert!(
+        e.contains("`vehicle`: is an array, but it is a table"),
+        "{e}"
+    );
+    assert!(e.contains("sprung_mass = ..."), "{e}");
+
+    let text = base().replace(
+        "rate = 25000.0",
+        "rate = 25000.0\nbump_stop = [0.1, 30000.0, 0.0]",
+    );
+    let e = err_at(&text, "bump_stop = [");
+    assert!(e.contains("`spring.bump_stop`: is an array"), "{e}");
+
+    let text = linear_sweep(SINE, &format!("{AXIS_F}log_range = [0.5, 20.0, 4]\n"));
+    let e = err_at(&text, "log_range = [");
+    assert!(e.contains("`axis[0].log_range`: is an array"), "{e}");
+
+    let text = linear_sweep(SINE, "[outputs]\nhistogram = [10, -0.1, 0.1]\n");
+    let e = err_at(&text, "histogram = [");
+    assert!(e.contains("`outputs.histogram`: is an array"), "{e}");
+}
+
+#[test]
+fn recorded_variants_must_exist() {
+    let text = linear_sweep(
+        SINE,
+        &format!("{AXIS_F}values = [1.0, 2.0, 3.0]\n\n[outputs]\nrecord = [0, 3]\n"),
+    );
+    let e = err_at(&text, "record = [");
+    assert!(
+        e.contains("`outputs.record[1]`")
+            && e.contains("variant 3 does not exist")
+            && e.contains("3 variants (0 to 2)"),
+        "{e}"
+    );
+    // the last one is fine
+    let ok = text.replace("record = [0, 3]", "record = [0, 2]");
+    SweepFile::parse("ok.toml", &ok).unwrap();
+}
+
+#[test]
+fn a_reversed_compare_band_is_refused() {
+    let text = linear_sweep(SINE, "[outputs]\ncompare_band = [10.0, 1.0]\n");
+    let e = err_at(&text, "compare_band");
+    assert!(
+        e.contains("`outputs.compare_band`") && e.contains("lo < hi") && e.contains("[10, 1]"),
+        "{e}"
+    );
+    let e = err_of(&linear_sweep(
+        SINE,
+        "[outputs]\ncompare_band = [-1.0, 1.0]\n",
+    ));
+    assert!(
+        e.contains("`outputs.compare_band`") && e.contains("negative"),
+        "{e}"
+    );
+}
+
+#[test]
+fn keys_the_kind_does_not_read_are_refused() {
+    // chirp keys in a stepped-sine file
+    let text = base().replace("frequency = 2.0", "frequency = 2.0\nend_frequency = 20.0");
+    let e = err_at(&text, "end_frequency");
+    assert!(
+        e.contains("`excitation.end_frequency`")
+            && e.contains("not read by kind = \"stepped-sine\"")
+            && e.contains("\"chirp\""),
+        "{e}"
+    );
+    // a sine key in a chirp file
+    let chirp = "kind = \"chirp\"\namplitude = 0.01\nstart_frequency = 0.5\nend_frequency = 20.0\nduration = 10.0\nsettle_cycles = 5";
+    let text = linear_sweep(chirp, "");
+    let e = err_at(&text, "settle_cycles");
+    assert!(
+        e.contains("`excitation.settle_cycles`") && e.contains("\"chirp\""),
+        "{e}"
+    );
+    // a bilinear key on a linear damper, a table key on a linear spring
+    let text = base().replace(
+        "coefficient = 1500.0",
+        "coefficient = 1500.0\nc_low = 3000.0",
+    );
+    let e = err_at(&text, "c_low");
+    assert!(
+        e.contains("`damper.c_low`") && e.contains("\"linear\""),
+        "{e}"
+    );
+    let text = base().replace("rate = 25000.0", "rate = 25000.0\nforce = [0.0, 100.0]");
+    let e = err_at(&text, "force = [0.0, 100.0]");
+    assert!(e.contains("`spring.force`"), "{e}");
+    // ... and the same key swept on an axis
+    let text = linear_sweep(
+        SINE,
+        "[[axis]]\nparameter = \"excitation.duration\"\nvalues = [1.0, 2.0]\n",
+    );
+    let e = err_of(&text);
+    assert!(
+        e.contains("`excitation.duration`") && e.contains("not read"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_negative_bump_stop_gap_is_refused() {
+    let text = base().replace(
+        "rate = 25000.0",
+        "rate = 25000.0\nbump_stop = { gap = -0.05, stiffness = 30000.0 }",
+    );
+    let e = err_at(&text, "bump_stop =");
+    assert!(
+        e.contains("`spring.bump_stop.gap`") && e.contains("negative (got -0.05)"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_rebound_stop_beyond_the_hard_limit_is_refused() {
+    let text = base().replace(
+        "rate = 25000.0",
+        "rate = 25000.0\nhard_limit = { compression = 0.2 }\nrebound_stop = { compression = 0.25, stiffness = 50000.0 }",
+    );
+    let e = err_at(&text, "rebound_stop =");
+    assert!(
+        e.contains("`spring.rebound_stop.compression`")
+            && e.contains("beyond the hard limit (0.2 m)"),
+        "{e}"
+    );
+    let text = base().replace(
+        "rate = 25000.0",
+        "rate = 25000.0\nbump_stop = { gap = 0.15, stiffness = 30000.0 }\nrebound_stop = { compression = 0.15, stiffness = 50000.0 }",
+    );
+    let e = err_at(&text, "rebound_stop =");
+    assert!(e.contains("bump-stop gap (0.15 m)"), "{e}");
+}
+
+#[test]
+fn a_name_that_escapes_the_output_root_is_refused() {
+    for bad in ["../../x", "a/b", "..", "", "c:\\\\tmp", "/etc"] {
+        let text = base().replace("name = \"linear-test\"", &format!("name = \"{bad}\""));
+        let e = err_at(&text, "name =");
+        assert!(e.contains("`name`"), "{bad}: {e}");
+    }
+    let ok = base().replace("name = \"linear-test\"", "name = \"map v2.1 (soft)\"");
+    SweepFile::parse("ok.toml", &ok).unwrap();
+}
+
+#[test]
+fn a_whole_number_key_given_a_fraction_on_an_axis() {
+    let text = linear_sweep(
+        SINE,
+        "[[axis]]\nparameter = \"excitation.harmonics\"\nvalues = [2.0, 2.5, 3.0]\n",
+    );
+    let e = err_at(&text, "values = [2.0, 2.5");
+    assert!(
+        e.contains("`axis[0].values`")
+            && e.contains("\"excitation.harmonics\" = 2.5 (value 1)")
+            && e.contains("expected usize"),
+        "{e}"
+    );
+    // a negative one
+    let text = linear_sweep(
+        SINE,
+        "[[axis]]\nparameter = \"excitation.harmonics\"\nrange = { from = -2.0, to = 4.0, steps = 4 }\n",
+    );
+    let e = err_at(&text, "range = {");
+    assert!(e.contains("`axis[0].range`") && e.contains("= -2"), "{e}");
+}
+
+#[test]
+fn batch_size_zero_is_refused() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_frfsweep"))
+        .args(["run", "--batch-size", "0", "--out"])
+        .arg(std::env::temp_dir().join("frfsweep-batch-zero"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        e.contains("--batch-size") && e.contains("at least 1"),
+        "{e}"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_frfsweep"))
+        .args(["check", "--batch-size", "0"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+}
+
+#[test]
+fn descending_or_repeated_axis_values_are_refused() {
+    let e = err_at(
+        &linear_sweep(SINE, &format!("{AXIS_F}values = [1.0, 3.0, 2.0]\n")),
+        "values = [",
+    );
+    assert!(
+        e.contains("`axis[0].values`") && e.contains("value 2 (2) is below value 1 (3)"),
+        "{e}"
+    );
+    let e = err_at(
+        &linear_sweep(SINE, &format!("{AXIS_F}values = [1.0, 2.0, 2.0]\n")),
+        "values = [",
+    );
+    assert!(e.contains("repeats"), "{e}");
+    let e = err_at(
+        &linear_sweep(
+            SINE,
+            &format!("{AXIS_F}range = {{ from = 5.0, to = 1.0, steps = 3 }}\n"),
+        ),
+        "range = {",
+    );
+    assert!(
+        e.contains("`axis[0].range`") && e.contains("from (5) must be below to (1)"),
+        "{e}"
+    );
+    let e = err_of(&linear_sweep(
+        SINE,
+        &format!("{AXIS_F}log_range = {{ from = 2.0, to = 2.0, steps = 3 }}\n"),
+    ));
+    assert!(
+        e.contains("`axis[0].log_range`") && e.contains("repeated"),
+        "{e}"
+    );
+    // one step of a range is one value: fine
+    SweepFile::parse(
+        "ok.toml",
+        &linear_sweep(
+            SINE,
+            &format!("{AXIS_F}range = {{ from = 2.0, to = 2.0, steps = 1 }}\n"),
+        ),
+    )
+    .unwrap();
+}
+
+#[test]
+fn a_frequency_at_nyquist_is_refused() {
+    // a chirp ending exactly at Nyquist (output 1000 Hz)
+    let chirp = "kind = \"chirp\"\namplitude = 0.01\nstart_frequency = 0.5\nend_frequency = 500.0\nduration = 2.0";
+    let e = err_of(&linear_sweep(chirp, ""));
+    assert!(
+        e.contains("`integration.output_rate`") && e.contains("at or above Nyquist (500 Hz)"),
+        "{e}"
+    );
+    let ok = chirp.replace("500.0", "499.0");
+    SweepFile::parse("ok.toml", &linear_sweep(&ok, "")).unwrap();
+    // a sine exactly at Nyquist, one harmonic
+    let sine = "kind = \"stepped-sine\"\namplitude = 0.01\nfrequency = 500.0\nharmonics = 1";
+    let e = err_of(&linear_sweep(sine, ""));
+    assert!(e.contains("Nyquist"), "{e}");
+}
+
+#[test]
+fn harmonics_above_nyquist_are_refused() {
+    // the case: 300 Hz, 5 harmonics, 1000 Hz output
+    let sine = "kind = \"stepped-sine\"\namplitude = 0.001\nfrequency = 300.0\nharmonics = 5";
+    let text = linear_sweep(sine, "");
+    let e = err_at(&text, "harmonics = 5");
+    assert!(
+        e.contains("`excitation.harmonics`")
+            && e.contains("harmonic 5 of 300 Hz (1500 Hz)")
+            && e.contains("Nyquist frequency 500 Hz of `integration.output_rate` = 1000 Hz")
+            && e.contains("at most 1 harmonics")
+            && e.contains("above 3000 Hz"),
+        "{e}"
+    );
+    // the default (5) counts too, and the frequency may come from an axis
+    let text = linear_sweep(SINE, &format!("{AXIS_F}values = [10.0, 99.0, 101.0]\n"));
+    let e = err_of(&text);
+    assert!(
+        e.contains("harmonic 5 of 101 Hz (505 Hz)") && e.contains("variant 2"),
+        "{e}"
+    );
+}
+
+#[test]
+fn thd_of_a_valid_case_is_right() {
+    use frfsweep::observe::harmonic::FirstHarmonic;
+    use frfsweep::observe::Observer;
+    // A signal with known harmonics, its fifth just below Nyquist: THD = sqrt(0.1² + 0.05²).
+    let (f, fs) = (300.0, 3100.0);
+    let mut h = FirstHarmonic::new(f, 5);
+    for i in 0..3100 {
+        let t = 1.0 + i as f64 / fs;
+        let th = std::f64::consts::TAU * f * t;
+        let mut s = frfsweep::model::ResponseSample {
+            t,
+            road: th.sin(),
+            ..Default::default()
+        };
+        s.values[0] = th.sin() + 0.1 * (3.0 * th + 0.3).sin() + 0.05 * (5.0 * th).cos();
+        h.observe(&s);
+    }
+    let fits = h.solve().unwrap();
+    let want = (0.1f64 * 0.1 + 0.05 * 0.05).sqrt();
+    assert!(
+        (fits[1].thd() - want).abs() < 1e-9,
+        "{} vs {want}",
+        fits[1].thd()
+    );
+    assert!(fits[0].thd() < 1e-9);
+
+    // The 300 Hz sine through the linear car at an output rate the check accepts:
+    // analytic THD 0, and the first harmonic is the analytic FRF.
+    // (The body's free transient, at 1.4 Hz, decays over the settling time; the responses are
+    // those the 300 Hz input dominates.)
+    let sine = "kind = \"stepped-sine\"\namplitude = 0.001\nfrequency = 300.0\nharmonics = 5\nsettle_time = 6.0";
+    let text = linear_sweep(
+        sine,
+        "[outputs]\nresponses = [\"unsprung_displacement\", \"suspension_deflection\", \"tire_force\"]\n",
+    )
+        .replace("dt = 0.00025", "dt = 0.000125")
+        .replace("output_rate = 1000.0", "output_rate = 4000.0");
+    let file = SweepFile::parse("thd.toml", &text).unwrap();
+    let res = frfsweep::run::simulate(&file, &Default::default()).unwrap();
+    let v = &res.variants[0];
+    for (k, thd) in v.thd.iter().enumerate() {
+        assert!(*thd < 1e-6, "{}: THD {thd}", res.responses[k].name());
+    }
+    let val = frfsweep::run::validation::against_analytic(&res.plans, &res, None).unwrap();
+    for a in &val.agreement {
+        assert!(a.worst_gain_error < 1e-4, "{a:?}");
+    }
+}
+
+#[test]
+fn a_run_where_every_variant_diverged_says_so() {
+    // A bump stop beyond the range the time-step check linearises (0.3 m about static), far
+    // too stiff for dt: a large input drives the car into it and RK4 blows up in every variant.
+    let sine = "kind = \"stepped-sine\"\namplitude = 0.5\nfrequency = 1.3\nsettle_cycles = 10\nmeasure_cycles = 2";
+    let text = linear_sweep(
+        sine,
+        "[[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [0.4, 0.5]\n",
+    )
+    .replace(
+        "rate = 25000.0",
+        "rate = 25000.0\nbump_stop = { gap = 0.45, stiffness = 1.0e14 }",
+    );
+    let file = SweepFile::parse("diverge.toml", &text).unwrap();
+    let out = std::env::temp_dir().join(format!("frfsweep-diverge-{}", std::process::id()));
+    let opts = frfsweep::run::RunOptions {
+        out: Some(out.clone()),
+        quiet: true,
+        ..Default::default()
+    };
+    let e = frfsweep::run::run(&file, &opts).unwrap_err().to_string();
+    std::fs::remove_dir_all(&out).ok();
+    assert!(
+        e.contains(&format!("diverge.toml:{}:", line_of(&text, "dt = ")))
+            && e.contains("`integration.dt`: all 2 variants diverged")
+            && e.contains("lower integration.dt"),
+        "{e}"
+    );
+    assert!(!e.contains("no finite data"), "{e}");
 }

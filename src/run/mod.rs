@@ -362,11 +362,28 @@ pub fn assemble(
         total_seconds: 0.0,
         validation: validation::against_analytic(&res.plans, &res, file.spec.outputs.compare_band),
     };
+    if summary.variants > 0 && summary.diverged == summary.variants {
+        return Err(all_diverged(file, &res));
+    }
     writer::write(dir, file, &res, summary.validation.as_ref(), started, t0)?;
     Ok(RunSummary {
         total_seconds: t0.elapsed().as_secs_f64(),
         ..summary
     })
+}
+
+/// The error of a run whose every variant diverged (the figures would have nothing to draw).
+fn all_diverged(file: &SweepFile, res: &SweepResults) -> Error {
+    let at = res.variants.iter().map(|v| v.diverged_at);
+    Error::AllDiverged {
+        file: file.source.name.clone(),
+        line: crate::sweep::locate::line_of(&file.source.text, "integration.dt"),
+        variants: res.variants.len(),
+        first: at.clone().fold(f64::INFINITY, f64::min),
+        last: at.fold(f64::NEG_INFINITY, f64::max),
+        dt: res.plans[0].dt,
+        limit: res.plans[0].solved.stiffest.dt_limit,
+    }
 }
 
 /// Tabulated random roads, shared across variants and batches.

@@ -7,6 +7,7 @@
 //! samples, placed after the grid dimensions, so sample `j` sets every sampled parameter to its
 //! `j`-th value.
 
+use super::budget::MAX_AXIS_VALUES;
 use super::spec::AxisSpec;
 use super::Source;
 use crate::error::Result;
@@ -23,12 +24,31 @@ pub struct Axis {
     pub dim: usize,
     /// `"grid"`, `"random"` or `"latin-hypercube"`.
     pub kind: String,
+    /// Its position among the file's `[[axis]]` tables (for messages: `axis[i]`).
+    #[serde(skip)]
+    pub source: usize,
 }
 
 /// Resolves the `[[axis]]` entries, checking each.
 pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
     let mut out: Vec<Axis> = Vec::new();
     let mut sampled: Vec<(usize, String, super::spec::SamplesSpec)> = Vec::new();
+    // The grid's size so far, checked before each axis's values are materialised.
+    let mut variants: u64 = 1;
+    let mut grow = |i: usize, n: usize, what: &str| -> Result<()> {
+        variants = variants
+            .checked_mul(n as u64)
+            .filter(|&v| v <= usize::MAX as u64)
+            .ok_or_else(|| {
+                src.invalid(
+                    &format!("axis[{i}].{what}"),
+                    format!(
+                        "the grid's size overflows: {variants} variants of the axes before it times {n} is beyond 2^64"
+                    ),
+                )
+            })?;
+        Ok(())
+    };
     for (i, a) in axes.iter().enumerate() {
         let field = |f: &str| format!("axis[{i}].{f}");
         if out.iter().any(|o| o.parameter == a.parameter) {
@@ -57,14 +77,35 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
         }
         if let Some(sm) = &a.samples {
             check_samples(sm, &field("samples"), src)?;
+            if sm.count as u64 > MAX_AXIS_VALUES {
+                return Err(src.invalid(
+                    &field("samples.count"),
+                    format!(
+                        "{} samples are more than one axis may hold ({MAX_AXIS_VALUES})",
+                        sm.count
+                    ),
+                ));
+            }
+            if sampled.is_empty() {
+                grow(i, sm.count, "samples.count")?;
+            }
             sampled.push((i, a.parameter.clone(), *sm));
             continue;
         }
+        match (&a.range, &a.log_range) {
+            (Some(r), _) => {
+                check_range(r, &field("range"), src, false)?;
+                grow(i, r.steps, "range.steps")?;
+            }
+            (_, Some(r)) => {
+                check_range(r, &field("log_range"), src, true)?;
+                grow(i, r.steps, "log_range.steps")?;
+            }
+            _ => grow(i, a.values.as_ref().map_or(0, Vec::len).max(1), "values")?,
+        }
         let values = if let Some(r) = &a.range {
-            check_range(r, &field("range"), src, false)?;
             linspace(r.from, r.to, r.steps)
         } else if let Some(r) = &a.log_range {
-            check_range(r, &field("log_range"), src, true)?;
             let mut v: Vec<f64> = linspace(r.from.ln(), r.to.ln(), r.steps)
                 .into_iter()
                 .map(f64::exp)
@@ -88,12 +129,41 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
             }
             v
         };
+        // The arrays' axes, the maps and the Bode overlays need an ordered axis.
+        let which = match (&a.range, &a.log_range) {
+            (Some(_), _) => "range",
+            (_, Some(_)) => "log_range",
+            _ => "values",
+        };
+        if let Some(j) = values.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(src.invalid(
+                &field(which),
+                if which == "values" {
+                    format!(
+                        "values must increase strictly: value {} ({}) {} value {j} ({}); write them in increasing order without repeats",
+                        j + 1,
+                        values[j + 1],
+                        if values[j + 1] == values[j] { "repeats" } else { "is below" },
+                        values[j]
+                    )
+                } else {
+                    format!(
+                        "from ({}) must be below to ({}) when steps > 1 (got {} steps{})",
+                        values[0],
+                        values[values.len() - 1],
+                        values.len(),
+                        if values[j + 1] == values[j] { ", repeated values" } else { "" }
+                    )
+                },
+            ));
+        }
         let dim = out.len();
         out.push(Axis {
             parameter: a.parameter.clone(),
             values,
             dim,
             kind: "grid".into(),
+            source: i,
         });
     }
     if let Some(&(i0, _, first)) = sampled.first() {
@@ -110,7 +180,7 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
         }
         let draws = draw(first.method, first.count, sampled.len(), first.seed);
         let dim = out.len();
-        for (k, (_, parameter, sm)) in sampled.into_iter().enumerate() {
+        for (k, (source, parameter, sm)) in sampled.into_iter().enumerate() {
             let values = draws
                 .iter()
                 .map(|u| {
@@ -127,6 +197,7 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
                 values,
                 dim,
                 kind: sm.method.name().into(),
+                source,
             });
         }
     }
@@ -190,6 +261,15 @@ pub fn draw(
 fn check_range(r: &super::spec::RangeSpec, field: &str, src: &Source, log: bool) -> Result<()> {
     if r.steps == 0 {
         return Err(src.invalid(&format!("{field}.steps"), "is 0: the range is empty"));
+    }
+    if r.steps as u64 > MAX_AXIS_VALUES {
+        return Err(src.invalid(
+            &format!("{field}.steps"),
+            format!(
+                "{} steps are more than one axis may hold ({MAX_AXIS_VALUES})",
+                r.steps
+            ),
+        ));
     }
     if !r.from.is_finite() || !r.to.is_finite() {
         return Err(src.invalid(field, "from and to must be finite"));
@@ -271,12 +351,14 @@ mod tests {
                 values: vec![1.0, 2.0, 3.0],
                 dim: 0,
                 kind: "grid".into(),
+                source: 0,
             },
             Axis {
                 parameter: "b".into(),
                 values: vec![1.0, 2.0],
                 dim: 1,
                 kind: "grid".into(),
+                source: 1,
             },
         ];
         assert_eq!(count(&axes), 6);

@@ -3,7 +3,7 @@
 
 use super::cars::{CarCache, Solved};
 use super::spec::*;
-use super::Source;
+use super::{budget, Source};
 use crate::engine::{Job, Precision};
 use crate::error::{Error, Result};
 use crate::excitation::{ChirpSegment, CompositeChirp, Excitation, RandomRoad, RoadClass, Sine};
@@ -125,8 +125,21 @@ impl Checker<'_> {
         v.ok_or_else(|| self.err(field, format!("is required for kind = \"{kind}\"")))
     }
 
-    fn points(&self, field: &str, x: &[f64], y: &[f64], x_name: &str) -> Result<()> {
-        check_points(x, y).map_err(|p| self.err(field, format!("{p} ({x_name} and force)")))
+    /// Checks a table's points; a problem of the abscissa names `x_field`, else `field` (the
+    /// forces).
+    fn points(&self, field: &str, x: &[f64], y: &[f64], x_field: &str) -> Result<()> {
+        let x_name = x_field.rsplit('.').next().unwrap_or(x_field);
+        check_points(x, y).map_err(|p| {
+            let on_x = match p {
+                crate::model::table::PointsProblem::XNotIncreasing(_) => true,
+                crate::model::table::PointsProblem::NotFinite(i) => !x[i].is_finite(),
+                _ => false,
+            };
+            self.err(
+                if on_x { x_field } else { field },
+                format!("{p} ({x_name} and force)"),
+            )
+        })
     }
 }
 
@@ -170,19 +183,53 @@ pub fn plan(spec: &SweepSpec, src: &Source, cars: &CarCache) -> Result<Plan> {
             ),
         ));
     }
-    let (excitation, duration, measure_start, harmonic) = excitation(&spec.excitation, &c)?;
-    let nyquist = 0.5 * output_rate;
-    if excitation.max_frequency() > nyquist {
+    if decimation > u32::MAX as f64 {
         return Err(c.err(
             "integration.output_rate",
             format!(
-                "{output_rate} Hz samples the input's top frequency {} Hz below Nyquist: use at least {} Hz",
+                "{output_rate} Hz keeps one sample in {decimation:.3e} steps, beyond the limit of {}",
+                u32::MAX
+            ),
+        ));
+    }
+    let (excitation, duration, measure_start, harmonic) = excitation(&spec.excitation, &c)?;
+    let nyquist = 0.5 * output_rate;
+    if excitation.max_frequency() >= nyquist {
+        return Err(c.err(
+            "integration.output_rate",
+            format!(
+                "{output_rate} Hz samples the input's top frequency {} Hz at or above Nyquist ({nyquist} Hz): use more than {} Hz",
                 excitation.max_frequency(),
                 2.0 * excitation.max_frequency()
             ),
         ));
     }
-    let steps = (duration / dt).round() as u64;
+    if let Some((f, k)) = harmonic {
+        // The fit's top harmonic must lie below Nyquist too, or it aliases onto the lower ones
+        // and the THD is meaningless.
+        let top = k as f64 * f;
+        if top >= nyquist {
+            let fits = ((nyquist / f).ceil() as usize).saturating_sub(1);
+            return Err(c.err(
+                "excitation.harmonics",
+                format!(
+                    "harmonic {k} of {f} Hz ({top} Hz) is at or above the Nyquist frequency {nyquist} Hz of `integration.output_rate` = {output_rate} Hz: fit at most {fits} harmonics (excitation.harmonics), or raise integration.output_rate above {} Hz",
+                    2.0 * top
+                ),
+            ));
+        }
+    }
+    let steps_f = (duration / dt).round();
+    if steps_f.is_nan() || steps_f > budget::MAX_STEPS_PER_VARIANT as f64 {
+        return Err(c.err(
+            "integration.dt",
+            format!(
+                "{duration:.6e} s of excitation at dt = {dt} s is {steps_f:.3e} RK4 steps, beyond the limit of 2^53 ({:.3e}) per variant: raise dt or shorten the excitation",
+                budget::MAX_STEPS_PER_VARIANT as f64
+            ),
+        ));
+    }
+    let steps = steps_f as u64;
     if steps == 0 {
         return Err(c.err("integration.dt", "the run is shorter than one step"));
     }
@@ -190,6 +237,16 @@ pub fn plan(spec: &SweepSpec, src: &Source, cars: &CarCache) -> Result<Plan> {
         Some(h) => {
             if h.bins == 0 {
                 return Err(c.err("outputs.histogram.bins", "must be at least 1"));
+            }
+            if h.bins > budget::MAX_HISTOGRAM_BINS {
+                return Err(c.err(
+                    "outputs.histogram.bins",
+                    format!(
+                        "{} bins are beyond the limit of {}",
+                        h.bins,
+                        budget::MAX_HISTOGRAM_BINS
+                    ),
+                ));
             }
             c.finite("outputs.histogram.min", h.min)?;
             c.finite("outputs.histogram.max", h.max)?;
@@ -273,6 +330,20 @@ fn spectral(
 }
 
 fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
+    let kind = match s.kind {
+        SpringKind::Linear => "linear",
+        SpringKind::Table => "table",
+    };
+    unused_keys(
+        "spring",
+        kind,
+        &[
+            ("rate", s.rate.is_some(), &["linear"]),
+            ("compression", s.compression.is_some(), &["table"]),
+            ("force", s.force.is_some(), &["table"]),
+        ],
+        c,
+    )?;
     let scale = c.positive("spring.scale", s.scale)?;
     let curve = match s.kind {
         SpringKind::Linear => SpringCurve::Linear {
@@ -288,7 +359,7 @@ fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
                 .force
                 .as_ref()
                 .ok_or_else(|| c.err("spring.force", "is required for kind = \"table\""))?;
-            c.points("spring.force", x, f, "compression")?;
+            c.points("spring.force", x, f, "spring.compression")?;
             if f.windows(2).any(|w| w[1] <= w[0]) {
                 return Err(c.err(
                     "spring.force",
@@ -303,7 +374,7 @@ fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
     };
     let bump_stop = match &s.bump_stop {
         Some(b) => Some(BumpStop {
-            gap: c.finite("spring.bump_stop.gap", b.gap)?,
+            gap: c.non_negative("spring.bump_stop.gap", b.gap)?,
             stiffness: c.positive("spring.bump_stop.stiffness", b.stiffness)?,
             progression: c.non_negative("spring.bump_stop.progression", b.progression)?,
         }),
@@ -328,10 +399,30 @@ fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
         None => None,
     };
     let rebound_stop = match &s.rebound_stop {
-        Some(r) => Some(ReboundStop {
-            compression: c.finite("spring.rebound_stop.compression", r.compression)?,
-            stiffness: c.positive("spring.rebound_stop.stiffness", r.stiffness)?,
-        }),
+        Some(r) => {
+            let compression = c.finite("spring.rebound_stop.compression", r.compression)?;
+            // It engages below its compression: at or beyond a stop that engages above, both
+            // would push at once.
+            for (what, at) in [
+                ("bump-stop gap", bump_stop.as_ref().map(|b| b.gap)),
+                ("hard limit", hard_limit.as_ref().map(|h| h.compression)),
+            ] {
+                if let Some(at) = at {
+                    if compression >= at {
+                        return Err(c.err(
+                            "spring.rebound_stop.compression",
+                            format!(
+                                "{compression} m is at or beyond the {what} ({at} m): the rebound stop engages below its compression, so it must lie below every stop in compression"
+                            ),
+                        ));
+                    }
+                }
+            }
+            Some(ReboundStop {
+                compression,
+                stiffness: c.positive("spring.rebound_stop.stiffness", r.stiffness)?,
+            })
+        }
         None => None,
     };
     Ok(Spring {
@@ -344,7 +435,12 @@ fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
 }
 
 fn branch(field: &str, b: &DamperBranch, c: &Checker) -> Result<()> {
-    c.points(&format!("{field}.force"), &b.velocity, &b.force, "velocity")?;
+    c.points(
+        &format!("{field}.force"),
+        &b.velocity,
+        &b.force,
+        &format!("{field}.velocity"),
+    )?;
     if b.velocity[0] <= 0.0 {
         return Err(c.err(
             &format!("{field}.velocity"),
@@ -373,6 +469,28 @@ fn table(
 }
 
 fn damper(d: &DamperSpec, c: &Checker) -> Result<Damper<f64>> {
+    let kind = match d.kind {
+        DamperKind::Linear => "linear",
+        DamperKind::Bilinear => "bilinear",
+        DamperKind::Table => "table",
+        DamperKind::Adjustable => "adjustable",
+    };
+    unused_keys(
+        "damper",
+        kind,
+        &[
+            ("coefficient", d.coefficient.is_some(), &["linear"]),
+            ("c_low", d.c_low.is_some(), &["bilinear"]),
+            ("c_high", d.c_high.is_some(), &["bilinear"]),
+            ("knee_velocity", d.knee_velocity.is_some(), &["bilinear"]),
+            ("compression", d.compression.is_some(), &["table"]),
+            ("rebound", d.rebound.is_some(), &["table"]),
+            ("soft", d.soft.is_some(), &["adjustable"]),
+            ("firm", d.firm.is_some(), &["adjustable"]),
+            ("control", d.control.is_some(), &["adjustable"]),
+        ],
+        c,
+    )?;
     let scale = c.non_negative("damper.scale", d.scale)?;
     let mut control = None;
     let curve = match d.kind {
@@ -463,6 +581,76 @@ fn damper(d: &DamperSpec, c: &Checker) -> Result<Damper<f64>> {
     })
 }
 
+/// A key of `section` that the `kind` in use ignores is an error (it would be silently
+/// dropped): each entry is the key, whether the file sets it, and the kinds that read it.
+fn unused_keys(
+    section: &str,
+    kind: &str,
+    keys: &[(&str, bool, &[&str])],
+    c: &Checker,
+) -> Result<()> {
+    for (key, given, kinds) in keys {
+        if *given && !kinds.contains(&kind) {
+            return Err(c.err(
+                &format!("{section}.{key}"),
+                format!(
+                    "is not read by kind = \"{kind}\" (only by {}): remove it or change the kind",
+                    kinds
+                        .iter()
+                        .map(|k| format!("\"{k}\""))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The checks of a whole file that no single variant's plan makes: the name (it becomes
+/// `out/<name>`), the recorded variant indices (`variants` of them), the comparison band.
+pub fn check_file(spec: &SweepSpec, src: &Source, variants: usize) -> Result<()> {
+    let c = Checker { src };
+    let name = spec.name.as_str();
+    if name.trim().is_empty() {
+        return Err(c.err("name", "is empty"));
+    }
+    if name == "."
+        || name == ".."
+        || name.contains(['/', '\\', '\0'])
+        || std::path::Path::new(name).is_absolute()
+    {
+        return Err(c.err(
+            "name",
+            format!(
+                "\"{name}\" is not a plain name: it becomes the directory out/<name>, so it may not hold '/', '\\' or be \".\" or \"..\" (set `output` for another directory)"
+            ),
+        ));
+    }
+    for (j, &i) in spec.outputs.record.iter().enumerate() {
+        if i >= variants {
+            return Err(c.err(
+                &format!("outputs.record[{j}]"),
+                format!(
+                    "variant {i} does not exist: the sweep has {variants} variant{} (0 to {})",
+                    if variants == 1 { "" } else { "s" },
+                    variants - 1
+                ),
+            ));
+        }
+    }
+    if let Some([lo, hi]) = spec.outputs.compare_band {
+        c.non_negative("outputs.compare_band", lo)?;
+        if !(hi > lo && hi.is_finite()) {
+            return Err(c.err(
+                "outputs.compare_band",
+                format!("needs 0 <= lo < hi in Hz (got [{lo}, {hi}])"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 type ExcitationPlan = (Excitation, f64, f64, Option<(f64, usize)>);
 
 fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
@@ -475,6 +663,73 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
         ExcitationKind::Iso8608 => "iso8608",
     };
     let k = kind(e.kind);
+    unused_keys(
+        "excitation",
+        k,
+        &[
+            (
+                "amplitude",
+                e.amplitude.is_some(),
+                &["stepped-sine", "chirp", "paper-chirp", "eusama"],
+            ),
+            ("frequency", e.frequency.is_some(), &["stepped-sine"]),
+            (
+                "settle_cycles",
+                e.settle_cycles.is_some(),
+                &["stepped-sine"],
+            ),
+            (
+                "measure_cycles",
+                e.measure_cycles.is_some(),
+                &["stepped-sine"],
+            ),
+            ("settle_time", e.settle_time.is_some(), &["stepped-sine"]),
+            ("measure_time", e.measure_time.is_some(), &["stepped-sine"]),
+            ("harmonics", e.harmonics.is_some(), &["stepped-sine"]),
+            ("start_frequency", e.start_frequency.is_some(), &["chirp"]),
+            ("end_frequency", e.end_frequency.is_some(), &["chirp"]),
+            (
+                "duration",
+                e.duration.is_some(),
+                &["chirp", "eusama", "iso8608"],
+            ),
+            ("taper", e.taper.is_some(), &["chirp"]),
+            ("segments", e.segments.is_some(), &["composite-chirp"]),
+            (
+                "tail",
+                e.tail.is_some(),
+                &["chirp", "composite-chirp", "paper-chirp", "eusama"],
+            ),
+            ("time_scale", e.time_scale.is_some(), &["paper-chirp"]),
+            ("run_down", e.run_down.is_some(), &["eusama"]),
+            ("class", e.class.is_some(), &["iso8608"]),
+            ("speed", e.speed.is_some(), &["iso8608"]),
+            ("seed", e.seed.is_some(), &["iso8608"]),
+            ("road_harmonics", e.road_harmonics.is_some(), &["iso8608"]),
+            (
+                "min_spatial_frequency",
+                e.min_spatial_frequency.is_some(),
+                &["iso8608"],
+            ),
+            (
+                "max_spatial_frequency",
+                e.max_spatial_frequency.is_some(),
+                &["iso8608"],
+            ),
+            (
+                "measure_start",
+                e.measure_start.is_some(),
+                &[
+                    "chirp",
+                    "composite-chirp",
+                    "paper-chirp",
+                    "eusama",
+                    "iso8608",
+                ],
+            ),
+        ],
+        c,
+    )?;
     let amplitude = |default: Option<f64>| -> Result<f64> {
         let a = match (e.amplitude, default) {
             (Some(a), _) => a,
@@ -519,6 +774,15 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
             let harmonics = e.harmonics.unwrap_or(5);
             if harmonics == 0 {
                 return Err(c.err("excitation.harmonics", "must be at least 1"));
+            }
+            if harmonics > budget::MAX_HARMONICS {
+                return Err(c.err(
+                    "excitation.harmonics",
+                    format!(
+                        "{harmonics} harmonics are beyond the limit of {} (the fit costs (2K + 1)^2 per sample)",
+                        budget::MAX_HARMONICS
+                    ),
+                ));
             }
             (
                 Excitation::Sine(Sine {
@@ -638,6 +902,15 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
             if harmonics == 0 {
                 return Err(c.err("excitation.road_harmonics", "must be at least 1"));
             }
+            if harmonics > budget::MAX_ROAD_HARMONICS {
+                return Err(c.err(
+                    "excitation.road_harmonics",
+                    format!(
+                        "{harmonics} harmonics are beyond the limit of {}",
+                        budget::MAX_ROAD_HARMONICS
+                    ),
+                ));
+            }
             let road = RandomRoad::new(class, speed, n_min, n_max, harmonics, e.seed.unwrap_or(1));
             (Excitation::Random(road), d, measure_start, None)
         }
@@ -652,6 +925,14 @@ pub fn welch_options(
     samples: usize,
 ) -> std::result::Result<WelchOptions, (&'static str, String)> {
     let se = |field: &'static str| move |e: crate::spectral::SpectralError| (field, e.to_string());
+    if let Some(n) = s.nfft {
+        if n > budget::MAX_NFFT {
+            return Err((
+                "nfft",
+                format!("{n} samples are beyond the limit of {}", budget::MAX_NFFT),
+            ));
+        }
+    }
     let o = match s.preset.as_deref() {
         Some("tfestimate") => WelchOptions::tfestimate(fs, samples).map_err(se("preset"))?,
         Some(other) => {

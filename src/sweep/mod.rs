@@ -6,10 +6,12 @@
 //! Each distinct car is solved (static equilibrium, time-step check) once ([`cars`]).
 
 pub mod axis;
+pub mod budget;
 pub mod build;
 pub mod cars;
 pub mod locate;
 pub mod spec;
+pub mod tables;
 pub mod timestep;
 
 pub use axis::Axis;
@@ -82,7 +84,10 @@ impl SweepFile {
         };
         let table: toml::Table = toml::from_str(text).map_err(syntax)?;
         let spec: SweepSpec = toml::from_str(text).map_err(syntax)?;
+        tables::check(&table, &spec, &source)?;
         let axes = axis::resolve(&spec.axis, &source)?;
+        let variants = budget::checked_variants(&axes, &source)?;
+        build::check_file(&spec, &source, variants)?;
         let file = Self {
             source,
             table,
@@ -90,8 +95,8 @@ impl SweepFile {
             axes,
             cars: Default::default(),
         };
-        for (i, a) in file.axes.iter().enumerate() {
-            file.check_axis_parameter(i, a)?;
+        for a in &file.axes {
+            file.check_axis_parameter(a)?;
         }
         // The first and last variants must build (catches most axis-induced problems early).
         file.plan(0)?;
@@ -147,7 +152,8 @@ impl SweepFile {
         self.axes.iter().map(|a| a.values[c[a.dim]]).collect()
     }
 
-    fn check_axis_parameter(&self, i: usize, a: &Axis) -> Result<()> {
+    fn check_axis_parameter(&self, a: &Axis) -> Result<()> {
+        let i = a.source;
         let field = format!("axis[{i}].parameter");
         let p = &a.parameter;
         if p.starts_with("axis") || p.starts_with("outputs") || p == "name" || p == "output" {
@@ -155,8 +161,21 @@ impl SweepFile {
                 .source
                 .invalid(&field, format!("\"{p}\" cannot be swept")));
         }
+        // A value the file gives for a swept key is replaced by the axis, but it must still be
+        // a number (a NaN there is a mistake even if no variant reads it).
+        if let Ok((t, last)) = parent_table(&mut self.table.clone(), p) {
+            if let Some(v) = t.get(last).and_then(toml::Value::as_float) {
+                if !v.is_finite() {
+                    return Err(self.source.invalid(
+                        p,
+                        format!("must be a finite number (got {v}; axis[{i}] sweeps it, but the file's value must still be valid)"),
+                    ));
+                }
+            }
+        }
         let mut t = self.table.clone();
-        set_dotted(&mut t, p, a.values[0]).map_err(|why| self.source.invalid(&field, why))?;
+        // 1 fits every numeric key, whole-number ones included: this tests the key exists
+        set_dotted(&mut t, p, 1.0).map_err(|why| self.source.invalid(&field, why))?;
         toml::Value::Table(t).try_into::<SweepSpec>().map_err(|e| {
             self.source.invalid(
                 &field,
@@ -166,7 +185,47 @@ impl SweepFile {
                 ),
             )
         })?;
+        // The values a whole-number key cannot take (a fraction, a negative number) fail only
+        // where they are set: try the first of each here, so the error names the axis and line.
+        let odd = [
+            Some(0),
+            a.values.iter().position(|v| v.fract() != 0.0),
+            a.values.iter().position(|&v| v < 0.0),
+            Some(a.values.len() - 1),
+        ];
+        for j in odd.into_iter().flatten() {
+            if let Err(e) = self.with_value(p, a.values[j]) {
+                return Err(self.source.invalid(
+                    &self.values_field(a),
+                    format!("\"{p}\" = {} (value {j}) does not fit: `{e}`", a.values[j]),
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// The spec with the dotted `p` set to `v` (only that).
+    fn with_value(&self, p: &str, v: f64) -> std::result::Result<SweepSpec, String> {
+        let mut t = self.table.clone();
+        set_dotted(&mut t, p, v)?;
+        toml::Value::Table(t)
+            .try_into::<SweepSpec>()
+            .map_err(|e| e.message().to_string())
+    }
+
+    /// `axis[i].values`, `.range`, `.log_range` or `.samples`: where axis `a` has its values.
+    fn values_field(&self, a: &Axis) -> String {
+        let s = &self.spec.axis[a.source];
+        let key = if s.range.is_some() {
+            "range"
+        } else if s.log_range.is_some() {
+            "log_range"
+        } else if s.samples.is_some() {
+            "samples"
+        } else {
+            "values"
+        };
+        format!("axis[{}].{key}", a.source)
     }
 
     /// The spec of variant `index` (axes applied).
@@ -187,7 +246,7 @@ impl SweepFile {
         for (key, v) in sections {
             let replaced = spec
                 .replace_section(&key, v)
-                .map_err(|e| variant_error(index, e))?;
+                .map_err(|e| self.variant_error(index, e))?;
             if !replaced {
                 return self.variant_spec_whole(index);
             }
@@ -201,13 +260,47 @@ impl SweepFile {
         self.set_axes(&mut t, index)?;
         toml::Value::Table(t)
             .try_into::<SweepSpec>()
-            .map_err(|e| variant_error(index, e))
+            .map_err(|e| self.variant_error(index, e))
+    }
+
+    /// A variant's values that do not deserialize: the axis whose value alone fails is named,
+    /// with its line.
+    fn variant_error(&self, index: usize, e: toml::de::Error) -> Error {
+        let values = self.parameters(index);
+        for (a, &v) in self.axes.iter().zip(&values) {
+            if let Err(why) = self.with_value(&a.parameter, v) {
+                return self.source.invalid(
+                    &self.values_field(a),
+                    format!(
+                        "\"{}\" = {v} does not fit: `{why}`{}",
+                        a.parameter,
+                        self.variant_note(index)
+                    ),
+                );
+            }
+        }
+        let field = self
+            .axes
+            .first()
+            .map(|a| format!("axis[{}]", a.source))
+            .unwrap_or_else(|| "axis".into());
+        self.source.invalid(
+            &field,
+            format!(
+                "the axes' values together do not fit: `{}`{}",
+                e.message(),
+                self.variant_note(index)
+            ),
+        )
     }
 
     /// Sets every axis parameter of `t` to its value in variant `index`.
     fn set_axes(&self, t: &mut toml::Table, index: usize) -> Result<()> {
         for (a, v) in self.axes.iter().zip(self.parameters(index)) {
-            set_dotted(t, &a.parameter, v).map_err(Error::Other)?;
+            set_dotted(t, &a.parameter, v).map_err(|why| {
+                self.source
+                    .invalid(&format!("axis[{}].parameter", a.source), why)
+            })?;
         }
         Ok(())
     }
@@ -318,11 +411,6 @@ pub fn set_dotted(t: &mut toml::Table, path: &str, v: f64) -> std::result::Resul
     };
     cur.insert(last.to_string(), new);
     Ok(())
-}
-
-/// A variant's values that do not deserialize.
-fn variant_error(index: usize, e: toml::de::Error) -> Error {
-    Error::Other(format!("variant {index}: {}", e.message()))
 }
 
 #[cfg(test)]
