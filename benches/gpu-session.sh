@@ -218,7 +218,7 @@ run_one() {
         [ "$TIMEV" = 1 ] && rss="$(grep -m1 'Maximum resident set size' "$tfile" 2>/dev/null | awk '{ print $NF }')"
     fi
     RUN_STATUS="$status"
-    local mf="$dir/manifest.json" ename="" vsteps="" rate="" integ="" total="" kern="" wrate=""
+    local mf="$dir/manifest.json" ename="" vsteps="" rate="" integ="" total="" kern="" wrate="" bsize="${batch_arg[1]:-}"
     if [ "$status" = ok ]; then
         ename="$(mf_field "$mf" engine)"
         vsteps="$(mf_field "$mf" variant_steps)"
@@ -226,12 +226,13 @@ run_one() {
         integ="$(mf_field "$mf" integrate_seconds)"
         total="$(mf_field "$mf" total_seconds)"
         kern="$(mf_field "$mf" gpu_kernel_seconds)"
+        bsize="$(mf_field "$mf" batch_size)"
         wrate="$(calc "$vsteps / $wall")"
     fi
     RUN_JSON+=("$(printf '{"map": %s, "grid": [%d, %d], "variants": %d, "engine": %s, "engine_name": %s, "status": %s, "whole_process_s": %s, "integrate_s": %s, "manifest_total_s": %s, "variant_steps": %s, "variant_steps_per_s": %s, "whole_process_variant_steps_per_s": %s, "kernel_s": %s, "peak_rss_kib": %s, "batch_size": %s, "log": %s}' \
         "$(jstr "$map")" "$na" "$nf" "$n" "$(jstr "$engine")" "$( [ -n "$ename" ] && jstr "$ename" || echo null)" "$(jstr "$status")" \
         "$(jnum "$wall")" "$(jnum "$integ")" "$(jnum "$total")" "$(jnum "$vsteps")" "$(jnum "$rate")" "$(jnum "$wrate")" \
-        "$(jnum "$kern")" "$(jnum "$rss")" "$(jnum "${batch_arg[1]:-}")" "$(jstr "logs/$tag.log")")")
+        "$(jnum "$kern")" "$(jnum "$rss")" "$(jnum "$bsize")" "$(jstr "logs/$tag.log")")")
     local fmt_rss="—"; [ -n "$rss" ] && fmt_rss="$(awk -v k="$rss" 'BEGIN { printf "%.1f MiB", k / 1024 }')"
     if [ "$status" = ok ]; then
         MD_ROWS+=("| $map | $n | $engine: $ename | $(printf '%.2f' "$wall") | $(printf '%.3g' "$rate") ($(printf '%.3g' "$wrate") whole process) | ${kern:-—} | $fmt_rss | @CMP:$map-$n-$engine@ |")
@@ -245,25 +246,27 @@ compare_pair() {
     local map="$1" n="$2" log="$LOGS/compare-$1-$2.txt" rc verdict summary arrays
     "$BIN" compare "$3" "$4" --rtol "$COMPARE_RTOL" --atol "$COMPARE_ATOL" >"$log" 2>&1
     rc=$?
-    # Array lines: name, values, max |a-b|, max rel, median rel, over, worst at; then the verdict.
+    # Array lines (frfsweep compare's table): name, kind, values, max |a-b|, max rel, median rel
+    # ("-" when no value is compared), over, non-finite cells that differ, worst at; then the
+    # verdict.
     arrays="$(awk -v bar="$PARITY_MEDIAN" '
-        $1 ~ /\.npy$/ && NF >= 6 {
-            nanmis = ($0 ~ /NaN in one run only/) ? 1 : 0
-            med = $5; mx = $4; ma = $3
-            bad = (med ~ /inf|nan/ || med + 0 > bar + 0 || nanmis) ? 1 : 0
-            printf "%s{\"array\": \"%s\", \"values\": %d, \"max_abs\": %s, \"max_rel\": %s, \"median_rel\": %s, \"over_rtol\": %d, \"nan_in_one_run\": %s, \"median_pass\": %s}", sep, $1, $2, (ma ~ /inf|nan/ ? "null" : ma), (mx ~ /inf|nan/ ? "null" : mx), (med ~ /inf|nan/ ? "null" : med), $6, nanmis ? "true" : "false", bad ? "false" : "true"
+        $1 ~ /\.npy$/ && NF >= 8 {
+            nanmis = ($8 + 0 > 0) ? 1 : 0
+            med = $6; mx = $5; ma = $4
+            bad = (med ~ /inf|nan/ || (med != "-" && med + 0 > bar + 0) || nanmis) ? 1 : 0
+            printf "%s{\"array\": \"%s\", \"kind\": \"%s\", \"values\": %d, \"max_abs\": %s, \"max_rel\": %s, \"median_rel\": %s, \"over_rtol\": %d, \"nonfinite_differing\": %d, \"median_pass\": %s}", sep, $1, $2, $3, (ma ~ /inf|nan|-/ ? "null" : ma), (mx ~ /inf|nan|^-$/ ? "null" : mx), (med ~ /inf|nan|^-$/ ? "null" : med), $7, $8, bad ? "false" : "true"
             sep = ", "
         }' "$log")"
     median_ok="$(awk -v bar="$PARITY_MEDIAN" '
-        $1 ~ /\.npy$/ && NF >= 6 { if ($5 ~ /inf|nan/ || $5 + 0 > bar + 0 || $0 ~ /NaN in one run only/) f++ }
+        $1 ~ /\.npy$/ && NF >= 8 { if ($6 ~ /inf|nan/ || ($6 != "-" && $6 + 0 > bar + 0) || $8 + 0 > 0) f++ }
         /in one run only$|^shape differs/ { f++ }
         /^(PASS|FAIL):/ { seen = 1 }
         END { print (f || !seen) ? 0 : 1 }' "$log")"
     summary="$(awk '
-        $1 ~ /\.npy$/ && NF >= 6 && $1 !~ /^axis_/ {
-            if ($5 + 0 > med || $5 ~ /inf|nan/) med = $5 + 0
-            if ($4 + 0 > mx || $4 ~ /inf|nan/) { mx = $4 + 0; where = $1 }
-            over += $6
+        $1 ~ /\.npy$/ && NF >= 8 && $1 !~ /^axis_/ {
+            if ($6 != "-" && ($6 + 0 > med || $6 ~ /inf|nan/)) med = $6 + 0
+            if ($5 + 0 > mx || $5 ~ /inf|nan/) { mx = $5 + 0; where = $1 }
+            over += $7
         }
         END { printf "worst median rel %.2g, max rel %.2g (%s), %d values over rtol", med, mx, where, over }' "$log")"
     local elementwise=false; [ "$rc" -eq 0 ] && elementwise=true

@@ -218,6 +218,11 @@ pub struct Invocation {
     pub variant_steps: u64,
     /// Integration wall time (s).
     pub integrate_seconds: f64,
+    /// Variants per batch.
+    pub batch_size: usize,
+    /// Seconds the device spent in the integration kernel, where the engine measures it
+    /// ([`Engine::device_seconds`]: GPU timestamp queries).
+    pub kernel_seconds: Option<f64>,
 }
 
 /// Runs a sweep file on `engine`: batch by batch, each finished batch written atomically and
@@ -312,7 +317,11 @@ pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Resul
     let record: std::collections::HashSet<usize> =
         file.spec.outputs.record.iter().copied().collect();
     let mut roads = RoadCache::default();
-    let mut this = Invocation::default();
+    let mut this = Invocation {
+        batch_size: opts.batch_size,
+        ..Default::default()
+    };
+    let device_at_start = engine.device_seconds();
     STOP.store(false, Ordering::SeqCst);
     for (k, range) in todo.iter().enumerate() {
         if STOP.load(Ordering::SeqCst) {
@@ -349,6 +358,10 @@ pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Resul
         this.batches += 1;
         this.variant_steps += steps;
         this.integrate_seconds += seconds;
+        this.kernel_seconds = engine
+            .device_seconds()
+            .zip(device_at_start)
+            .map(|(now, start)| now - start);
         done_variants += metrics.len();
         bar.batch(
             done_variants,

@@ -138,6 +138,8 @@ fn invocation_json(this: super::Invocation) -> serde_json::Value {
         "integrate_seconds": this.integrate_seconds,
         "variant_steps_per_second": (this.batches > 0)
             .then(|| this.variant_steps as f64 / this.integrate_seconds.max(1e-9)),
+        "batch_size": this.batch_size,
+        "gpu_kernel_seconds": this.kernel_seconds,
     })
 }
 
@@ -433,6 +435,8 @@ pub fn write(
         "variant_steps_per_second": steps as f64 / res.integrate_seconds.max(1e-9),
         "throughput_covers": "every batch of the run: integrate_seconds and variant_steps sum all batches, over every invocation of a resumed run and every shard of a merged one",
         "this_invocation": invocation_json(acct.this),
+        "batch_size": acct.this.batch_size,
+        "gpu_kernel_seconds": acct.this.kernel_seconds,
         "diverged_variants": diverged,
         "equilibrium_variant_0": eq,
         "conventions": {
