@@ -23,6 +23,22 @@ fn run(args: &[&str]) -> (bool, String) {
     )
 }
 
+/// Runs `file` as shards `0/n` .. `n-1/n` into `out(i)` with `extra` flags; the shard
+/// directories.
+fn run_shards(file: &str, n: usize, extra: &[&str], out: impl Fn(usize) -> String) -> Vec<String> {
+    (0..n)
+        .map(|i| {
+            let dir = out(i);
+            let shard = format!("{i}/{n}");
+            let mut args = vec!["run", file, "--quiet", "--shard", &shard, "--out", &dir];
+            args.extend_from_slice(extra);
+            let (ok, msg) = run(&args);
+            assert!(ok, "shard {i}: {msg}");
+            dir
+        })
+        .collect()
+}
+
 /// The embedded default with `amps` x `freqs` variants, friction `friction` N, no figures.
 fn small(dir: &Path, name: &str, amps: usize, freqs: usize, friction: f64) -> String {
     let p = dir.join(format!("{name}.toml"));
@@ -274,21 +290,7 @@ fn more_shards_than_variants_leave_empty_shards_that_merge() {
     let t = tmp.path();
     let f = small(t, "tiny", 1, 3, 40.0);
     let d = |n: &str| t.join(n).to_str().unwrap().to_string();
-    let mut shards = vec![];
-    for i in 0..5 {
-        let s = d(&format!("s{i}"));
-        let (ok, msg) = run(&[
-            "run",
-            &f,
-            "--quiet",
-            "--shard",
-            &format!("{i}/5"),
-            "--out",
-            &s,
-        ]);
-        assert!(ok, "{msg}");
-        shards.push(s);
-    }
+    let shards = run_shards(&f, 5, &[], |i| d(&format!("s{i}")));
     // shard i of 5 holds variants [3i/5, 3(i+1)/5): shards 0 and 2 are empty
     let sizes: Vec<u64> = shards
         .iter()
@@ -316,20 +318,7 @@ fn merge_into_a_shard_or_inside_one_is_refused_and_the_shard_is_untouched() {
     let t = tmp.path();
     let f = small(t, "m", 2, 6, 40.0);
     let d = |n: &str| t.join(n).to_str().unwrap().to_string();
-    for i in 0..3 {
-        let (ok, msg) = run(&[
-            "run",
-            &f,
-            "--quiet",
-            "--batch-size",
-            "2",
-            "--shard",
-            &format!("{i}/3"),
-            "--out",
-            &d(&format!("s{i}")),
-        ]);
-        assert!(ok, "{msg}");
-    }
+    run_shards(&f, 3, &["--batch-size", "2"], |i| d(&format!("s{i}")));
     let before = tree(&t.join("s1"));
     assert!(before.keys().any(|k| k.starts_with("batches")));
     let inside = t.join("s1").join("merged");
@@ -499,20 +488,7 @@ fn bad_batches_are_named_recomputed_on_resume_and_refused_by_merge() {
         assert_same_arrays(Path::new(&d(&dir)), Path::new(&d("good")));
     }
     // merge names the bad file and writes nothing
-    for i in 0..2 {
-        let (ok, msg) = run(&[
-            "run",
-            &f,
-            "--quiet",
-            "--batch-size",
-            "3",
-            "--shard",
-            &format!("{i}/2"),
-            "--out",
-            &d(&format!("s{i}")),
-        ]);
-        assert!(ok, "{msg}");
-    }
+    run_shards(&f, 2, &["--batch-size", "3"], |i| d(&format!("s{i}")));
     corrupt(&batch("s1", 9), "truncate");
     let (ok, msg) = run(&["merge", &d("s0"), &d("s1"), "--out", &d("m")]);
     assert!(!ok, "{msg}");

@@ -699,25 +699,8 @@ impl GpuEngine {
                 pass.dispatch_workgroups((n as u32).div_ceil(64).max(1), 1, 1);
             }
             enc.copy_buffer_to_buffer(&buf, 0, &read, 0, size);
-            queue.submit([enc.finish()]);
-            let (tx, rx) = mpsc::channel();
-            read.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-                let _ = tx.send(r.is_ok());
-            });
-            self.ctx.wait(None)?;
-            if !rx.recv().unwrap_or(false) {
-                return Err(Error::Gpu("mapping the probe for reading failed".into()));
-            }
-            let w: Vec<u32> = {
-                let view = read
-                    .slice(..)
-                    .get_mapped_range()
-                    .map_err(|e| Error::Gpu(format!("reading the probe: {e}")))?;
-                view.chunks_exact(4)
-                    .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-                    .collect()
-            };
-            read.unmap();
+            let idx = queue.submit([enc.finish()]);
+            let w = self.read_words(&read, size, Some(idx), "probe")?;
             out.push(
                 (0..n)
                     .map(|i| {
