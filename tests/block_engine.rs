@@ -261,6 +261,54 @@ fn damper_table_of_distinct_slopes_agrees_with_the_scalar_engine() {
 }
 
 #[test]
+fn a_lane_gives_the_same_bits_whichever_lanes_share_its_block() {
+    // A block of up to N/8 frequencies shares one road rotation per frequency, a block of more
+    // rotates per lane: both must give a lane the same bits, or a run's arrays would depend on
+    // its batch size and a merged set of shards on how the sweep was cut. Every frequency
+    // alone (one shared rotation), against all 24 frequencies x 3 amplitudes in one batch (72
+    // lanes: per-lane rotations in the full blocks).
+    let tail = format!(
+        "{SINE_TAIL}
+[[axis]]
+parameter = \"excitation.amplitude\"
+values = [0.002, 0.01, 0.03]
+
+[[axis]]
+parameter = \"excitation.frequency\"
+log_range = {{ from = 0.8, to = 22.0, steps = 24 }}
+"
+    );
+    let all = jobs(&nonlinear(&tail), Some(40_000));
+    assert_eq!(all.len(), 72);
+    // bits, so that the NaN of a response not asked for compares too
+    let bits = |o: &Observers| -> Vec<(u64, u64)> {
+        frf(o)
+            .iter()
+            .map(|(a, b)| (a.to_bits(), b.to_bits()))
+            .collect()
+    };
+    for e in engines(Precision::F64) {
+        let together = e.run(&all).unwrap();
+        for (i, j) in all.iter().enumerate() {
+            let alone = e.run(std::slice::from_ref(j)).unwrap();
+            assert_eq!(
+                bits(&alone[0].observers),
+                bits(&together[i].observers),
+                "{}: variant {i} alone and in the batch",
+                e.label()
+            );
+            // Debug prints each f64 to the shortest text that reads back to its bits (NaN too)
+            assert_eq!(
+                format!("{:?}", alone[0].observers.stats.channels),
+                format!("{:?}", together[i].observers.stats.channels),
+                "{}: variant {i}",
+                e.label()
+            );
+        }
+    }
+}
+
+#[test]
 fn a_lane_gives_the_same_bits_beside_lanes_in_the_stops() {
     // A chunk skips the stops' terms only when none of its lanes is in a stop; those terms are
     // exact zeros for a lane clear of the stops, so its results may not depend on whether a

@@ -124,19 +124,6 @@ fn manifest(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
 }
 
-/// The largest relative difference over the gains of two run directories.
-fn max_rel_gain(a: &Path, b: &Path) -> f64 {
-    let mut worst: f64 = 0.0;
-    for (n, _) in arrays(a).iter().filter(|(n, _)| n.starts_with("gain_")) {
-        let (_, x) = frfsweep::output::npy::read_f64(&a.join(n)).unwrap();
-        let (_, y) = frfsweep::output::npy::read_f64(&b.join(n)).unwrap();
-        for (p, q) in x.iter().zip(&y) {
-            worst = worst.max((p - q).abs() / q.abs().max(1e-300));
-        }
-    }
-    worst
-}
-
 #[test]
 fn a_second_writer_is_refused_with_the_holders_pid_and_racing_runs_never_mix() {
     let tmp = tempfile::tempdir().unwrap();
@@ -273,12 +260,11 @@ fn sixteen_shards_of_a_map_with_one_batch_merge_into_the_unsharded_run() {
     ]);
     assert!(ok, "{msg}");
     assert_same_arrays(Path::new(&all), Path::new(&d("whole3")));
-    // the unsharded run in one batch: the block engine groups other variants into its
-    // blocks, which moves the last bits only
+    // and the unsharded run in one batch: a variant's bits do not depend on which variants
+    // share its SIMD block (engine/block/road.rs), so the same bytes again
     let (ok, msg) = run(&["run", map, "--quiet", "--out", &d("whole")]);
     assert!(ok, "{msg}");
-    let rel = max_rel_gain(Path::new(&all), Path::new(&d("whole")));
-    assert!(rel < 1e-12, "merged vs one-batch run: {rel:e}");
+    assert_same_arrays(Path::new(&all), Path::new(&d("whole")));
     let m = manifest(Path::new(&all));
     assert_eq!(m["status"], "complete");
     assert_eq!(m["batches"].as_array().unwrap().len(), 16);

@@ -14,7 +14,10 @@
 //!
 //! Lanes that share frequency and phase (a stepped-sine map sorted by frequency: every
 //! amplitude of one frequency) share one unit rotation, scaled per lane by `A`: two products
-//! per step and lane instead of six. Other excitations (chirps, random roads) are evaluated
+//! per step and lane instead of six. A block of many frequencies rotates a unit pair per lane
+//! with the same operations in the same order (no fused multiply-add), so a lane's road, and
+//! so its result, is the same to the bit whichever lanes share its block: a run's arrays do
+//! not depend on its batch size or on how a sweep is sharded. Other excitations (chirps, random roads) are evaluated
 //! exactly as the scalar engine evaluates them (`Excitation::eval`), once per block when all
 //! lanes share the excitation, else once per lane.
 
@@ -55,22 +58,23 @@ fn sine_at(frequency: f64, phase: f64, t: f64) -> (f64, f64) {
     ang.sin_cos()
 }
 
-/// Per-lane sine rotation state.
+/// Per-lane sine rotation state: the unit pair `(sin θ, cos θ)` of every lane, scaled by its
+/// amplitude on the way out, as [`SharedSine`] does for a group.
 #[derive(Debug, Clone)]
 pub struct LaneSine<const N: usize> {
     amplitude: [f64; N],
     frequency: [f64; N],
     phase: [f64; N],
-    /// `2π f` (rad/s).
-    omega: [f64; N],
+    /// `A · 2π · f`, as the reference multiplies (m/s).
+    amplitude_velocity: [f64; N],
     s: [f64; N],
     c: [f64; N],
     half_cos: [f64; N],
     half_sin: [f64; N],
     full_cos: [f64; N],
     full_sin: [f64; N],
-    /// Scratch: `S` at mid-step, velocities at mid- and end-step.
-    tmp: [[f64; N]; 3],
+    /// Scratch: displacements at mid- and end-step, velocities at mid- and end-step.
+    tmp: [[f64; N]; 4],
 }
 
 /// One unit rotation shared by a contiguous range of lanes (one frequency and phase).
@@ -168,20 +172,20 @@ impl<const N: usize> RoadGen<N> {
                 amplitude: [0.0; N],
                 frequency: [0.0; N],
                 phase: [0.0; N],
-                omega: [0.0; N],
+                amplitude_velocity: [0.0; N],
                 s: [0.0; N],
-                c: [0.0; N],
+                c: [1.0; N],
                 half_cos: [0.0; N],
                 half_sin: [0.0; N],
                 full_cos: [0.0; N],
                 full_sin: [0.0; N],
-                tmp: [[0.0; N]; 3],
+                tmp: [[0.0; N]; 4],
             };
             for i in 0..N {
                 g.amplitude[i] = s[i].amplitude;
                 g.frequency[i] = s[i].frequency;
                 g.phase[i] = s[i].phase;
-                g.omega[i] = TAU * s[i].frequency;
+                g.amplitude_velocity[i] = s[i].amplitude * TAU * s[i].frequency;
                 (g.half_cos[i], g.half_sin[i]) = rotation(s[i].frequency, 0.5 * dt);
                 (g.full_cos[i], g.full_sin[i]) = rotation(s[i].frequency, dt);
             }
@@ -249,9 +253,7 @@ impl<const N: usize> RoadGen<N> {
         match self {
             RoadGen::LaneSine(g) => {
                 for i in 0..N {
-                    let (s, c) = sine_at(g.frequency[i], g.phase[i], t);
-                    g.s[i] = g.amplitude[i] * s;
-                    g.c[i] = g.amplitude[i] * c;
+                    (g.s[i], g.c[i]) = sine_at(g.frequency[i], g.phase[i], t);
                 }
             }
             RoadGen::SharedSine(g) => {
@@ -310,30 +312,34 @@ impl<const N: usize> RoadGen<N> {
                 }
             }
             RoadGen::LaneSine(g) => {
+                // the shared rotation's operations, lane by lane: products and sums, no
+                // fused multiply-add (see the module's doc)
                 for u in 0..N / D::W {
                     let (s, c) = (Vx::<D>::load(&g.s, u), Vx::<D>::load(&g.c, u));
                     let (hc, hs) = (Vx::<D>::load(&g.half_cos, u), Vx::<D>::load(&g.half_sin, u));
                     let (fc, fs) = (Vx::<D>::load(&g.full_cos, u), Vx::<D>::load(&g.full_sin, u));
-                    let s_mid = s.mad(hc, c * hs);
-                    let s_end = s.mad(fc, c * fs);
-                    let c_end = c.mad(fc, -(s * fs));
-                    s_mid.store(&mut g.tmp[0], u);
+                    let s_mid = s * hc + c * hs;
+                    let s_end = s * fc + c * fs;
+                    let c_end = c * fc - s * fs;
+                    let a = Vx::<D>::load(&g.amplitude, u);
+                    (a * s_mid).store(&mut g.tmp[0], u);
+                    (a * s_end).store(&mut g.tmp[1], u);
+                    if TC {
+                        let av = Vx::<D>::load(&g.amplitude_velocity, u);
+                        (av * (c * hc - s * hs)).store(&mut g.tmp[2], u);
+                        (av * c_end).store(&mut g.tmp[3], u);
+                    }
                     s_end.store(&mut g.s, u);
                     c_end.store(&mut g.c, u);
-                    if TC {
-                        let w = Vx::<D>::load(&g.omega, u);
-                        (w * c.mad(hc, -(s * hs))).store(&mut g.tmp[1], u);
-                        (w * c_end).store(&mut g.tmp[2], u);
-                    }
                 }
                 for i in 0..N {
                     out.z_mid[i] = E::from_f64(g.tmp[0][i]);
-                    out.z_end[i] = E::from_f64(g.s[i]);
+                    out.z_end[i] = E::from_f64(g.tmp[1][i]);
                 }
                 if TC {
                     for i in 0..N {
-                        out.v_mid[i] = E::from_f64(g.tmp[1][i]);
-                        out.v_end[i] = E::from_f64(g.tmp[2][i]);
+                        out.v_mid[i] = E::from_f64(g.tmp[2][i]);
+                        out.v_end[i] = E::from_f64(g.tmp[3][i]);
                     }
                 }
             }
