@@ -14,7 +14,7 @@ use crate::model::{
     QuarterCar, ReboundStop, Response, Spring, SpringCurve, Tire,
 };
 use crate::observe::ObserverConfig;
-use crate::spectral::{Detrend, Symmetry, WelchOptions, WindowKind};
+use crate::spectral::WelchOptions;
 use std::sync::Arc;
 
 /// Everything needed to run one variant, before it becomes a [`Job`].
@@ -924,7 +924,6 @@ pub fn welch_options(
     fs: f64,
     samples: usize,
 ) -> std::result::Result<WelchOptions, (&'static str, String)> {
-    let se = |field: &'static str| move |e: crate::spectral::SpectralError| (field, e.to_string());
     if let Some(n) = s.nfft {
         if n > budget::MAX_NFFT {
             return Err((
@@ -933,80 +932,90 @@ pub fn welch_options(
             ));
         }
     }
-    let o = match s.preset.as_deref() {
-        Some("tfestimate") => WelchOptions::tfestimate(fs, samples).map_err(se("preset"))?,
-        Some(other) => {
-            return Err((
-                "preset",
-                format!("unknown preset \"{other}\"; known: tfestimate"),
-            ))
+    // through the same resolution as `frfsweep estimate`'s flags: explicit options override a
+    // preset's defaults, `symmetric` applies to the default window too
+    let preset: Option<crate::spectral::Preset> = parse_name("preset", &s.preset)?;
+    if let Some(df) = s.resolution {
+        if !(df > 0.0 && df.is_finite()) {
+            return Err(("resolution", format!("must be positive (got {df})")));
         }
-        None => {
-            let mut o = match s.segment_length {
-                Some(n) => {
-                    WelchOptions::scipy(fs, n).with_window(WindowKind::Hann, Symmetry::Periodic)
-                }
-                None => {
-                    let df = s.resolution.unwrap_or(0.05);
-                    if !(df > 0.0 && df.is_finite()) {
-                        return Err(("resolution", format!("must be positive (got {df})")));
-                    }
-                    WelchOptions::from_resolution(fs, df).map_err(se("resolution"))?
-                }
-            };
-            o = o
-                .with_overlap_fraction(s.overlap.unwrap_or(0.5))
-                .map_err(se("overlap"))?;
-            if let Some(w) = &s.window {
-                let kind = match w.as_str() {
-                    "hann" => WindowKind::Hann,
-                    "hamming" => WindowKind::Hamming,
-                    "boxcar" | "rectangular" => WindowKind::Boxcar,
-                    "flattop" => WindowKind::FlatTop,
-                    _ => {
-                        return Err((
-                            "window",
-                            format!(
-                                "unknown window \"{w}\"; known: hann, hamming, boxcar, flattop"
-                            ),
-                        ))
-                    }
-                };
-                let sym = if s.symmetric {
-                    Symmetry::Symmetric
-                } else {
-                    Symmetry::Periodic
-                };
-                o = o.with_window(kind, sym);
-            }
-            if let Some(d) = &s.detrend {
-                o = o.with_detrend(match d.as_str() {
-                    "none" => Detrend::None,
-                    "constant" => Detrend::Constant,
-                    "linear" => Detrend::Linear,
-                    _ => {
-                        return Err((
-                            "detrend",
-                            format!("unknown detrend \"{d}\"; known: none, constant, linear"),
-                        ))
-                    }
-                });
-            }
-            if let Some(n) = s.nfft {
-                o = o.with_nfft(n);
-            }
-            o
-        }
+    }
+    let request = crate::spectral::WelchRequest {
+        preset,
+        resolution: s.resolution,
+        segment_length: s.segment_length,
+        // without a preset the sweep's default overlap is 0.5 of the segment
+        overlap: s.overlap.or(preset.is_none().then_some(0.5)),
+        noverlap: None,
+        nfft: s.nfft,
+        window: parse_name("window", &s.window)?,
+        symmetric: s.symmetric,
+        detrend: parse_name("detrend", &s.detrend)?,
     };
-    o.validate(samples).map_err(|e| {
+    request.resolve(fs, samples).map_err(|e| {
         (
-            match (s.preset.is_some(), s.segment_length.is_some()) {
-                (true, _) => "preset",
-                (false, true) => "segment_length",
-                (false, false) => "resolution",
-            },
-            format!("{e} (the signal holds {samples} samples at {fs} Hz)"),
+            e.option,
+            format!(
+                "{} (the signal holds {samples} samples at {fs} Hz)",
+                e.error
+            ),
         )
-    })?;
-    Ok(o)
+    })
+}
+
+/// A named option of a `[spectral]` table (`preset`, `window`, `detrend`), parsed; the error
+/// names `field`.
+fn parse_name<T: std::str::FromStr<Err = crate::spectral::SpectralError>>(
+    field: &'static str,
+    name: &Option<String>,
+) -> std::result::Result<Option<T>, (&'static str, String)> {
+    name.as_deref()
+        .map(str::parse::<T>)
+        .transpose()
+        .map_err(|e: crate::spectral::SpectralError| (field, e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spectral::{Symmetry, WindowKind};
+
+    fn spectral(toml_text: &str) -> SpectralSpec {
+        toml::from_str(toml_text).unwrap()
+    }
+
+    #[test]
+    fn spectral_tables_resolve_as_the_estimate_command_does() {
+        // `symmetric` alone makes the default Hann symmetric (it used to be ignored)
+        let o = welch_options(
+            &spectral("resolution = 0.5\nsymmetric = true"),
+            1000.0,
+            20_000,
+        )
+        .unwrap();
+        assert_eq!(o.window.kind, WindowKind::Hann);
+        assert_eq!(o.window.symmetry, Symmetry::Symmetric);
+        assert_eq!((o.nperseg, o.noverlap), (2000, 1000));
+        // the defaults are the sweep's: periodic Hann, half overlap
+        let o = welch_options(&spectral("segment_length = 101"), 1000.0, 20_000).unwrap();
+        assert_eq!(o.window.symmetry, Symmetry::Periodic);
+        assert_eq!(o.noverlap, 50);
+        // explicit options override the preset's defaults (they used to be ignored)
+        let p = welch_options(&spectral("preset = \"tfestimate\""), 1000.0, 9_000).unwrap();
+        let o = welch_options(
+            &spectral("preset = \"tfestimate\"\noverlap = 0.75\nwindow = \"hann\""),
+            1000.0,
+            9_000,
+        )
+        .unwrap();
+        assert_eq!(p.window.kind, WindowKind::Hamming);
+        assert_eq!(o.window.kind, WindowKind::Hann);
+        assert_eq!(o.nperseg, p.nperseg);
+        assert_eq!(o.noverlap, (0.75 * p.nperseg as f64).round() as usize);
+        // a bad name is refused naming its key
+        let e = welch_options(&spectral("window = \"blackman\""), 1000.0, 20_000).unwrap_err();
+        assert_eq!(e.0, "window");
+        let e = welch_options(&spectral("resolution = -1.0"), 1000.0, 20_000).unwrap_err();
+        assert_eq!(e.0, "resolution");
+    }
 }
