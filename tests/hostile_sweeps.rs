@@ -107,16 +107,17 @@ fn first_number(v: &str) -> Option<(usize, usize)> {
     None
 }
 
-const INTEGER_KEYS: [&str; 8] = [
-    "harmonics",
-    "seed",
-    "road_harmonics",
-    "bins",
-    "segment_length",
-    "nfft",
-    "steps",
-    "count",
-];
+/// Keys that take whole numbers: the format's (`frfsweep::sweep::INTEGER_KEYS`) and the axes'
+/// `steps` and `count`.
+fn integer_keys() -> impl Iterator<Item = &'static str> {
+    frfsweep::sweep::INTEGER_KEYS
+        .into_iter()
+        .chain(["steps", "count"])
+}
+
+fn integer_key(key: &str) -> bool {
+    integer_keys().any(|k| k == key)
+}
 
 /// Mutations of every key line of every base file, and of every section.
 fn generated(bases: &[(String, String)]) -> Vec<Case> {
@@ -142,8 +143,8 @@ fn generated(bases: &[(String, String)]) -> Vec<Case> {
                     field: field.to_string(),
                 });
             };
-            let is_float = first_number(v) == Some((0, v.len())) && !INTEGER_KEYS.contains(&key);
-            let is_int = first_number(v) == Some((0, v.len())) && INTEGER_KEYS.contains(&key);
+            let is_float = first_number(v) == Some((0, v.len())) && !integer_key(key);
+            let is_int = first_number(v) == Some((0, v.len())) && integer_key(key);
             if is_float {
                 add(format!("{key} = nan"), format!("{key} = nan"), key);
                 add(format!("{key} = -inf"), format!("{key} = -inf"), key);
@@ -183,10 +184,7 @@ fn generated(bases: &[(String, String)]) -> Vec<Case> {
                     );
                 }
                 if let Some((a, b)) = first_number(v) {
-                    let nan = if INTEGER_KEYS
-                        .iter()
-                        .any(|k| v[..a].ends_with(&format!("{k} = ")))
-                    {
+                    let nan = if integer_keys().any(|k| v[..a].ends_with(&format!("{k} = "))) {
                         "1.5"
                     } else {
                         "nan"

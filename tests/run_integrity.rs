@@ -611,17 +611,20 @@ fn throughput_after_resume_covers_the_whole_run() {
     let kept: Vec<serde_json::Value> = p["finished"].as_array().unwrap()[..2].to_vec();
     p["finished"] = serde_json::Value::Array(kept);
     std::fs::write(out.join("progress.json"), p.to_string()).unwrap();
-    let (ok, msg) = run(&[
-        "run",
-        &f,
-        "--quiet",
-        "--batch-size",
-        "5",
-        "--resume",
-        "--out",
-        o,
-    ]);
-    assert!(ok, "{msg}");
+    let resume = || {
+        let (ok, msg) = run(&[
+            "run",
+            &f,
+            "--quiet",
+            "--batch-size",
+            "5",
+            "--resume",
+            "--out",
+            o,
+        ]);
+        assert!(ok, "{msg}");
+    };
+    resume();
     let m2 = manifest(&out);
     assert_eq!(m2["this_invocation"]["batches"], 2);
     let steps: u64 = m2["batches"]
@@ -640,17 +643,7 @@ fn throughput_after_resume_covers_the_whole_run() {
     let rate2 = m2["variant_steps_per_second"].as_f64().unwrap();
     assert!(rate2 > 1e5 && rate2 < 1e11, "{rate2:e}");
     // resuming the finished run computes nothing and reports the same throughput
-    let (ok, msg) = run(&[
-        "run",
-        &f,
-        "--quiet",
-        "--batch-size",
-        "5",
-        "--resume",
-        "--out",
-        o,
-    ]);
-    assert!(ok, "{msg}");
+    resume();
     let m3 = manifest(&out);
     assert_eq!(m3["this_invocation"]["batches"], 0);
     assert!(m3["this_invocation"]["variant_steps_per_second"].is_null());

@@ -15,7 +15,7 @@
 use crate::error::{Error, Result};
 use crate::io;
 use crate::output::{npy, write_csv, write_string};
-use crate::plot::{self, BodePlot, Format, LinePlot, Output, Series, XySeries};
+use crate::plot::{self, BodePlot, LinePlot, Output, Series, XySeries};
 use crate::spectral::{cross_spectra, CrossSpectra, Frf, OptionError, WelchOptions, WelchRequest};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -64,24 +64,6 @@ fn invalid(option: &str, reason: impl Into<String>) -> Error {
         option: option.to_string(),
         reason: reason.into(),
     }
-}
-
-fn parse_formats(names: &[String]) -> Result<Vec<Format>> {
-    let mut f = Vec::new();
-    for n in names {
-        match n.trim() {
-            "png" => f.push(Format::Png),
-            "svg" => f.push(Format::Svg),
-            "none" | "" => {}
-            other => {
-                return Err(invalid(
-                    "--formats",
-                    format!("unknown format \"{other}\"; known: png, svg, none"),
-                ))
-            }
-        }
-    }
-    Ok(f)
 }
 
 /// The part of a file name that stands for a column: ASCII letters and digits kept, anything
@@ -251,7 +233,7 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
     if o.output_columns.is_empty() {
         return Err(Error::Other("give at least one --output-column".into()));
     }
-    let formats = parse_formats(&o.formats)?;
+    let formats = super::parse_formats(&o.formats)?;
     let stems = check_file_names(&o.output_columns)?;
     let ts = io::load(&o.input)?;
     let x = ts.column(&o.input_column)?;

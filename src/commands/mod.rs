@@ -9,6 +9,26 @@ pub mod merge;
 use crate::plot::Format;
 
 /// Plot formats from format names (`png`, `svg`).
+/// The figure formats of a `--formats` flag (`png`, `svg`, `none`); an unknown name is an
+/// error naming the flag.
+pub fn parse_formats(names: &[String]) -> crate::Result<Vec<Format>> {
+    let mut f = Vec::new();
+    for n in names {
+        match n.trim() {
+            "png" => f.push(Format::Png),
+            "svg" => f.push(Format::Svg),
+            "none" | "" => {}
+            other => {
+                return Err(crate::Error::InvalidOption {
+                    option: "--formats".into(),
+                    reason: format!("unknown format \"{other}\"; known: png, svg, none"),
+                })
+            }
+        }
+    }
+    Ok(f)
+}
+
 pub fn plot_formats(names: &[String]) -> Vec<Format> {
     let mut f = Vec::new();
     if names.iter().any(|n| n == "png") {

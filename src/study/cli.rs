@@ -279,23 +279,6 @@ pub struct ReportArgs {
     pub dir: PathBuf,
 }
 
-fn formats(names: &[String]) -> Result<Vec<Format>> {
-    let mut f = Vec::new();
-    for n in names {
-        match n.trim() {
-            "png" => f.push(Format::Png),
-            "svg" => f.push(Format::Svg),
-            "none" | "" => {}
-            other => {
-                return Err(Error::Other(format!(
-                    "--formats: unknown format \"{other}\"; known: png, svg, none"
-                )))
-            }
-        }
-    }
-    Ok(f)
-}
-
 fn file(common: &CommonArgs, default_name: &str, default: &str) -> Result<SweepFile> {
     let f = load_or(common.file.as_deref(), default_name, default)?;
     with_overrides(f, &common.set)
@@ -441,7 +424,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 fine_step: a.fine_step,
                 band_ratio: a.reference.band_ratio.unwrap_or(BAND_RATIO),
                 out,
-                formats: formats(&a.common.formats)?,
+                formats: crate::commands::parse_formats(&a.common.formats)?,
             })?;
             println!(
                 "natural frequencies: body {:.3} Hz, wheel hop {:.3} Hz",
@@ -484,7 +467,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 &a.search,
                 a.reference.band_ratio.unwrap_or(BAND_RATIO),
                 out.clone(),
-                formats(&a.common.formats)?,
+                crate::commands::parse_formats(&a.common.formats)?,
             )?;
             let s = fit_bilinear::run(&o)?;
             let b = s.best;
@@ -571,7 +554,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 fit: Some(fit),
                 band_ratio,
                 out: out.clone(),
-                formats: formats(&a.common.formats)?,
+                formats: crate::commands::parse_formats(&a.common.formats)?,
             })?;
             println!(
                 "residual [dB] against the full damper (sprung / unsprung / whole band), largest deviation:"
@@ -606,7 +589,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 chunk: a.chunk,
                 plot_variants: a.plot_variants,
                 out,
-                formats: formats(&a.common.formats)?,
+                formats: crate::commands::parse_formats(&a.common.formats)?,
             })?;
             println!("variant  W [N]   F_min [N]  EU [%]  rating              f(F_min) [Hz]  EU from FRF [%]");
             for x in r.results.iter().take(40) {
@@ -653,7 +636,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 resolution: a.resolution,
                 chunk: a.chunk,
                 out: out.clone(),
-                formats: formats(&a.common.formats)?,
+                formats: crate::commands::parse_formats(&a.common.formats)?,
             })?;
             for (c, cond) in r.conditions.iter().enumerate() {
                 println!(
