@@ -13,6 +13,10 @@ use std::path::PathBuf;
     about = "Quarter-car suspension variants in bulk, turned into frequency response functions"
 )]
 struct Cli {
+    /// Force the CPU engine's instruction set: avx512, avx2 or portable (as FRFSWEEP_ISA
+    /// does); one this CPU cannot run is an error. Default: the best this CPU has.
+    #[arg(long, global = true, value_name = "ISA")]
+    isa: Option<String>,
     #[command(subcommand)]
     command: Command,
 }
@@ -269,6 +273,12 @@ fn quiet_gpu_drivers() {
 fn real_main() -> Result<()> {
     quiet_gpu_drivers();
     let cli = Cli::parse();
+    if let Some(isa) = &cli.isa {
+        use frfsweep::engine::block::isa::{Isa, ISA_ENV};
+        let isa = Isa::forced(isa, "--isa")?;
+        // Before any thread exists: the engines read the choice where they are built.
+        std::env::set_var(ISA_ENV, isa.name());
+    }
     match cli.command {
         Command::Run {
             file,
@@ -414,6 +424,7 @@ fn real_main() -> Result<()> {
         Command::Default => print!("{}", frfsweep::sweep::DEFAULT_SWEEP),
         Command::Study(c) => frfsweep::study::cli::dispatch(c)?,
         Command::Devices => {
+            print!("{}", frfsweep::engine::block::isa::describe_cpu());
             let all = frfsweep::gpu::list_adapters();
             if all.is_empty() {
                 println!("no GPU adapter (the CPU engine will be used)");

@@ -49,17 +49,19 @@ impl std::str::FromStr for EngineChoice {
     }
 }
 
-/// The CPU engine of `precision` that `--engine cpu` runs: the block engine.
-pub fn cpu(precision: Precision) -> Box<dyn Engine> {
-    Box::new(BlockEngine::new(precision))
+/// The CPU engine of `precision` that `--engine cpu` runs: the block engine, on the
+/// instruction set `FRFSWEEP_ISA` forces or the best this CPU has ([`crate::engine::block::Isa::selected`]; a
+/// forced one this CPU lacks is an error).
+pub fn cpu(precision: Precision) -> Result<Box<dyn Engine>> {
+    Ok(Box::new(BlockEngine::selected(precision)?))
 }
 
 /// The CPU engine behind a GPU (`auto`): the block engine in f64 (the sweep's precision
 /// applies on the CPU); in f32 the shader's mirror, whose numbers are the GPU's op for op.
-fn behind_gpu(precision: Precision) -> Box<dyn Engine> {
+fn behind_gpu(precision: Precision) -> Result<Box<dyn Engine>> {
     match precision {
         Precision::F64 => cpu(precision),
-        Precision::F32 => Box::new(MirrorF32Engine::new()),
+        Precision::F32 => Ok(Box::new(MirrorF32Engine::new())),
     }
 }
 
@@ -78,7 +80,7 @@ fn precision_note(precision: Precision) -> &'static str {
 pub fn select(choice: EngineChoice, precision: Precision) -> Result<(Box<dyn Engine>, String)> {
     match choice {
         EngineChoice::Cpu => {
-            let e = cpu(precision);
+            let e = cpu(precision)?;
             let n = format!("engine: {} (--engine cpu)", e.name());
             Ok((e, n))
         }
@@ -102,7 +104,7 @@ pub fn select(choice: EngineChoice, precision: Precision) -> Result<(Box<dyn Eng
             // --engine gpu picks it (on the bilinear bench map it ran at 4e7 variant-steps/s in
             // f32, the block CPU engine at 6e8 in f64: BENCHMARKS.md).
             Ok(g) if g.adapter().device_type.eq_ignore_ascii_case("cpu") => {
-                let c = cpu(precision);
+                let c = cpu(precision)?;
                 let n = format!(
                     "engine: {} (--engine auto: the only adapter, {}, is a software rasterizer on these same CPU cores; auto keeps the CPU engine and the sweep's precision; --engine gpu runs the f32 shader on it)",
                     c.name(),
@@ -116,10 +118,10 @@ pub fn select(choice: EngineChoice, precision: Precision) -> Result<(Box<dyn Eng
                     g.name(),
                     precision_note(precision)
                 );
-                Ok((Box::new(FallbackEngine::new(g, behind_gpu(precision))), n))
+                Ok((Box::new(FallbackEngine::new(g, behind_gpu(precision)?)), n))
             }
             Err(e) => {
-                let c = cpu(precision);
+                let c = cpu(precision)?;
                 let n = format!("engine: {} (--engine auto: {e})", c.name());
                 Ok((c, n))
             }

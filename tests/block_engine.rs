@@ -37,8 +37,9 @@ fn jobs(text: &str, max_steps: Option<u64>) -> Vec<Job> {
 
 /// Every instruction set this CPU has, with full blocks and with one-register blocks.
 fn engines(p: Precision) -> Vec<BlockEngine> {
-    [Isa::Avx512, Isa::Avx2, Isa::Portable]
+    Isa::ALL
         .into_iter()
+        .filter(|i| i.testable("block engine parity with the scalar reference"))
         .filter_map(|i| BlockEngine::with_isa(p, i))
         .flat_map(|e| [e.with_blocks(Blocks::Full), e.with_blocks(Blocks::Register)])
         .fold(vec![], |mut v: Vec<BlockEngine>, e| {

@@ -136,7 +136,7 @@ pub fn tabulate_roads(plans: &mut [Plan], roads: &mut RoadCache) {
 /// Integrates every variant of `file` on the CPU engine of the file's precision
 /// ([`crate::select::cpu`]).
 pub fn simulate(file: &SweepFile, opts: &RunOptions) -> Result<SweepResults> {
-    let engine = crate::select::cpu(file.spec.integration.precision);
+    let engine = crate::select::cpu(file.spec.integration.precision)?;
     simulate_on(engine.as_ref(), file, opts)
 }
 
@@ -205,7 +205,7 @@ pub fn layout(file: &SweepFile) -> Result<(store::Layout, Vec<f64>)> {
 /// Runs a sweep file on the CPU engine of its precision ([`crate::select::cpu`]) and
 /// writes its run directory.
 pub fn run(file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
-    let engine = crate::select::cpu(file.spec.integration.precision);
+    let engine = crate::select::cpu(file.spec.integration.precision)?;
     run_on(engine.as_ref(), file, opts)
 }
 

@@ -71,7 +71,113 @@ impl Isa {
             Isa::Avx512 => "avx512",
         }
     }
+
+    /// Every instruction set, widest first.
+    pub const ALL: [Isa; 3] = [Isa::Avx512, Isa::Avx2, Isa::Portable];
+
+    /// The instruction set named `name` (`avx512`, `avx2`, `portable`).
+    pub fn parse(name: &str) -> Option<Isa> {
+        Isa::ALL.into_iter().find(|i| i.name() == name.trim())
+    }
+
+    /// The features of [`Isa::features`] this CPU lacks (empty when [`Isa::supported`]).
+    pub fn missing(self) -> Vec<&'static str> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            self.features()
+                .split(',')
+                .map(str::trim)
+                .filter(|f| !f.is_empty() && detected(f) != Some(true))
+                .collect()
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            match self {
+                Isa::Portable => vec![],
+                _ => vec!["x86-64"],
+            }
+        }
+    }
+
+    /// The instruction set the block engine runs: the one [`ISA_ENV`] forces, else the best
+    /// this CPU has ([`Isa::detect`]). A name that is not an instruction set, or one this CPU
+    /// cannot run, is an error naming the variable and what the CPU lacks: never a silent
+    /// fallback, so a measurement of the AVX2 path on an AVX-512 host measures AVX2.
+    pub fn selected() -> crate::Result<Isa> {
+        match std::env::var(ISA_ENV) {
+            Ok(v) if !v.trim().is_empty() => Isa::forced(&v, ISA_ENV),
+            _ => Ok(Isa::detect()),
+        }
+    }
+
+    /// The instruction set `value` names, if this CPU runs it; errors name `option` (the
+    /// variable [`ISA_ENV`] or the flag `--isa`).
+    pub fn forced(value: &str, option: &str) -> crate::Result<Isa> {
+        let option = option.to_string();
+        let Some(isa) = Isa::parse(value) else {
+            return Err(crate::Error::InvalidOption {
+                option,
+                reason: format!("unknown instruction set \"{value}\" (avx512, avx2, portable)"),
+            });
+        };
+        if !isa.supported() {
+            return Err(crate::Error::InvalidOption {
+                option,
+                reason: format!(
+                    "this CPU cannot run the {} kernel: it lacks {} (it runs {})",
+                    isa.name(),
+                    isa.missing().join(", "),
+                    Isa::runnable()
+                        .iter()
+                        .map(|i| i.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            });
+        }
+        Ok(isa)
+    }
+
+    /// Every instruction set this CPU runs, widest first (always ends with portable).
+    pub fn runnable() -> Vec<Isa> {
+        Isa::ALL.into_iter().filter(|i| i.supported()).collect()
+    }
+
+    /// For tests of a kernel compiled for this instruction set: whether the host runs it.
+    /// When it does not, the test says on stderr that it skipped and why, or panics when
+    /// [`REQUIRE_ISA_ENV`] names this instruction set (or `all`), as `FRFSWEEP_REQUIRE_GPU`
+    /// does for the GPU: a machine meant to test AVX-512 cannot pass by skipping it.
+    pub fn testable(self, what: &str) -> bool {
+        if self.supported() {
+            return true;
+        }
+        let required = std::env::var(REQUIRE_ISA_ENV).unwrap_or_default();
+        let why = format!(
+            "{what}: the {} kernel is not tested on this host: the CPU lacks {}",
+            self.name(),
+            self.missing().join(", ")
+        );
+        if required
+            .split(',')
+            .any(|r| r.trim() == "all" || r.trim() == self.name())
+        {
+            panic!("{why} ({REQUIRE_ISA_ENV}={required})");
+        }
+        eprintln!(
+            "skipped: {why} (set {REQUIRE_ISA_ENV}={} to fail instead)",
+            self.name()
+        );
+        false
+    }
 }
+
+/// The environment variable that forces the block engine's instruction set
+/// (`avx512`, `avx2`, `portable`); the CLI's `--isa` sets it too.
+pub const ISA_ENV: &str = "FRFSWEEP_ISA";
+
+/// The environment variable that turns a skipped instruction-set test into a failure: a
+/// comma-separated list of instruction sets (`avx512,avx2`) or `all`.
+pub const REQUIRE_ISA_ENV: &str = "FRFSWEEP_REQUIRE_ISA";
 
 /// Whether this CPU has the target feature `name` (`None`: a name this function does not
 /// know, which [`Isa::supported`] treats as missing; a test holds every enabled feature known).
@@ -88,6 +194,48 @@ pub fn detected(name: &str) -> Option<bool> {
     known!(
         "sse2", "sse3", "ssse3", "sse4.1", "sse4.2", "popcnt", "avx", "avx2", "fma", "f16c",
         "bmi1", "bmi2", "lzcnt", "avx512f", "avx512vl", "avx512dq", "avx512bw", "avx512cd",
+    )
+}
+
+/// The CPU's model name (from `/proc/cpuinfo` on Linux; `unknown CPU` elsewhere).
+pub fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, v)| v.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".to_string())
+}
+
+/// What `frfsweep devices` says about the CPU: its model, the instruction sets the block
+/// engine has kernels for and which of them this CPU runs, and the one a run will use (and
+/// why: best of the CPU, or forced by [`ISA_ENV`]).
+pub fn describe_cpu() -> String {
+    let sets: Vec<String> = Isa::ALL
+        .iter()
+        .map(|i| {
+            if i.supported() {
+                i.name().to_string()
+            } else {
+                format!("{} (not here: lacks {})", i.name(), i.missing().join(", "))
+            }
+        })
+        .collect();
+    let chosen = match std::env::var(ISA_ENV) {
+        Ok(v) if !v.trim().is_empty() => match Isa::forced(&v, ISA_ENV) {
+            Ok(i) => format!("{} (forced by {ISA_ENV}={v})", i.name()),
+            Err(e) => format!("none: {e}"),
+        },
+        _ => format!("{} (the best this CPU runs)", Isa::detect().name()),
+    };
+    format!(
+        "CPU {} ({} threads)\n  instruction sets  {}\n  block engine      {chosen}\n",
+        cpu_model(),
+        rayon::current_num_threads(),
+        sets.join(", "),
     )
 }
 

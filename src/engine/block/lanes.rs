@@ -1259,10 +1259,10 @@ mod tests {
             ];
             #[cfg(target_arch = "x86_64")]
             {
-                if super::super::isa::Isa::Avx512.supported() {
+                if super::super::isa::Isa::Avx512.testable(stringify!($err)) {
                     errs.push(("avx512", $err::<Avx512D>()));
                 }
-                if super::super::isa::Isa::Avx2.supported() {
+                if super::super::isa::Isa::Avx2.testable(stringify!($err)) {
                     errs.push(("avx2", $err::<Avx2D>()));
                 }
             }
@@ -1464,11 +1464,11 @@ mod tests {
         saturated_lanes_are_exact::<X2<Scalar<f32>>>();
         #[cfg(target_arch = "x86_64")]
         {
-            if super::super::isa::Isa::Avx512.supported() {
+            if super::super::isa::Isa::Avx512.testable("tanh_shortcut_at_the_clamp") {
                 saturated_lanes_are_exact::<Avx512D>();
                 saturated_lanes_are_exact::<Avx512S>();
             }
-            if super::super::isa::Isa::Avx2.supported() {
+            if super::super::isa::Isa::Avx2.testable("tanh_shortcut_at_the_clamp") {
                 saturated_lanes_are_exact::<Avx2D>();
                 saturated_lanes_are_exact::<Avx2S>();
             }
@@ -1482,7 +1482,7 @@ mod tests {
         assert_eq!(S::min(f64::NAN, 3.0), 3.0);
         assert_eq!(S::max(1.0, 0.5), 1.0);
         #[cfg(target_arch = "x86_64")]
-        if super::super::isa::Isa::Avx512.supported() {
+        if super::super::isa::Isa::Avx512.testable("max_min_are_the_x86_forms") {
             let a = [f64::NAN, 1.0, -2.0, 0.0, 5.0, -1.0, 2.0, 3.0];
             let b = [3.0; 8];
             let mut o = [0.0; 8];

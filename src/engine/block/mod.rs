@@ -73,6 +73,16 @@ impl BlockEngine {
         }
     }
 
+    /// An engine integrating in `precision` on [`Isa::selected`]: the instruction set
+    /// `FRFSWEEP_ISA` forces, else the best of this CPU.
+    pub fn selected(precision: Precision) -> crate::Result<Self> {
+        Ok(Self {
+            precision,
+            isa: Isa::selected()?,
+            blocks: Blocks::Auto,
+        })
+    }
+
     /// The same engine with blocks of `blocks` lanes (for tests and benchmarks).
     pub fn with_blocks(self, blocks: Blocks) -> Self {
         Self { blocks, ..self }
@@ -529,7 +539,7 @@ mod tests {
     #[test]
     fn segment_sum_is_the_hinge_sum_on_avx512() {
         #[cfg(target_arch = "x86_64")]
-        if Isa::Avx512.supported() {
+        if Isa::Avx512.testable("segment_sum_is_the_hinge_sum_on_avx512") {
             // the kernel's search against the scalar mirror of params' tests, on registers of
             // 8 lanes, across every segment and beyond both ends
             let h = params::Hinges::table(&params::tests::DISTINCT_V, &params::tests::DISTINCT_F);
