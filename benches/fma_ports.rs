@@ -62,12 +62,12 @@ fn fma_ports(c: &mut Criterion) {
             .measurement_time(Duration::from_secs(2))
             .throughput(Throughput::Elements(N));
         let (b, k) = (black_box(0.999_999), black_box(1e-9));
-        // SAFETY: AVX-512F and FMA are present (checked above).
         g.bench_function("zmm_fma_dependent_chain", |i| {
+            // SAFETY: AVX-512F and FMA are present (checked above).
             i.iter(|| unsafe { zmm::chain(black_box(N), black_box(b), black_box(k)) })
         });
-        // SAFETY: as above.
         g.bench_function("zmm_fma_16_independent_chains", |i| {
+            // SAFETY: as above.
             i.iter(|| unsafe { zmm::chains16(black_box(N), black_box(b), black_box(k)) })
         });
         g.finish();

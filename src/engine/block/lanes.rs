@@ -595,15 +595,18 @@ impl<E: Real> Simd for Scalar<E> {
     const FMA: bool = SCALAR_FMA;
     #[inline(always)]
     unsafe fn load_ptr(p: *const E) -> E {
-        *p
+        // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract).
+        unsafe { *p }
     }
     #[inline(always)]
     unsafe fn store_ptr(p: *mut E, v: E) {
-        *p = v
+        // SAFETY: the caller guarantees `p .. p + W` is writable (the trait's contract).
+        unsafe { *p = v }
     }
     #[inline(always)]
     unsafe fn kload_ptr(p: *const u64) -> bool {
-        *p != 0
+        // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract).
+        unsafe { *p != 0 }
     }
     #[inline(always)]
     fn splat(x: E) -> E {
@@ -699,7 +702,8 @@ impl<E: Real> Simd for Scalar<E> {
     }
     #[inline(always)]
     unsafe fn load_f32_ptr(p: *const f32) -> E {
-        E::from_f64(*p as f64)
+        // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract).
+        unsafe { E::from_f64(*p as f64) }
     }
 }
 
@@ -725,16 +729,21 @@ impl<S: Simd> Simd for X2<S> {
     const FMA: bool = S::FMA;
     #[inline(always)]
     unsafe fn load_ptr(p: *const S::E) -> Self::R {
-        (S::load_ptr(p), S::load_ptr(p.add(S::W)))
+        // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract).
+        unsafe { (S::load_ptr(p), S::load_ptr(p.add(S::W))) }
     }
     #[inline(always)]
     unsafe fn store_ptr(p: *mut S::E, v: Self::R) {
-        S::store_ptr(p, v.0);
-        S::store_ptr(p.add(S::W), v.1);
+        // SAFETY: the caller guarantees `p .. p + W` is writable (the trait's contract).
+        unsafe {
+            S::store_ptr(p, v.0);
+            S::store_ptr(p.add(S::W), v.1);
+        }
     }
     #[inline(always)]
     unsafe fn kload_ptr(p: *const u64) -> Self::K {
-        (S::kload_ptr(p), S::kload_ptr(p.add(S::W)))
+        // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract).
+        unsafe { (S::kload_ptr(p), S::kload_ptr(p.add(S::W))) }
     }
     #[inline(always)]
     fn splat(x: S::E) -> Self::R {
@@ -790,7 +799,8 @@ impl<S: Simd> Simd for X2<S> {
     }
     #[inline(always)]
     unsafe fn load_f32_ptr(p: *const f32) -> Self::R {
-        (S::load_f32_ptr(p), S::load_f32_ptr(p.add(S::W)))
+        // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract).
+        unsafe { (S::load_f32_ptr(p), S::load_f32_ptr(p.add(S::W))) }
     }
 }
 
@@ -799,9 +809,10 @@ pub use x86::{Avx2D, Avx2S, Avx512D, Avx512S};
 
 #[cfg(target_arch = "x86_64")]
 mod x86 {
-    //! The AVX-512 and AVX2 registers (see the module docs for the safety argument: every
-    //! intrinsic here runs only on a CPU that has it).
-    #![allow(clippy::undocumented_unsafe_blocks)]
+    //! The AVX-512 and AVX2 registers. Every `unsafe` block below says why it is sound; the
+    //! "(module docs)" in them is the argument of the parent module's docs: these types are
+    //! reached only through a kernel trampoline that asserted `Isa::supported` (or, in tests,
+    //! after `Isa::testable`), so every intrinsic runs on a CPU that has it.
     use super::Simd;
     use std::arch::x86_64::*;
 
@@ -813,34 +824,42 @@ mod x86 {
          $max:ident, $min:ident) => {
             #[inline(always)]
             fn splat(x: $e) -> $r {
+                // SAFETY: register operands only; the CPU has the features of the impl that expands this (module docs).
                 unsafe { $set1(x) }
             }
             #[inline(always)]
             fn add(a: $r, b: $r) -> $r {
+                // SAFETY: register operands only; the CPU has the features of the impl that expands this (module docs).
                 unsafe { $add(a, b) }
             }
             #[inline(always)]
             fn sub(a: $r, b: $r) -> $r {
+                // SAFETY: register operands only; the CPU has the features of the impl that expands this (module docs).
                 unsafe { $sub(a, b) }
             }
             #[inline(always)]
             fn mul(a: $r, b: $r) -> $r {
+                // SAFETY: register operands only; the CPU has the features of the impl that expands this (module docs).
                 unsafe { $mul(a, b) }
             }
             #[inline(always)]
             fn div(a: $r, b: $r) -> $r {
+                // SAFETY: register operands only; the CPU has the features of the impl that expands this (module docs).
                 unsafe { $div(a, b) }
             }
             #[inline(always)]
             fn mad(a: $r, b: $r, c: $r) -> $r {
+                // SAFETY: register operands only; the CPU has the features of the impl that expands this (module docs).
                 unsafe { $fma(a, b, c) }
             }
             #[inline(always)]
             fn max(a: $r, b: $r) -> $r {
+                // SAFETY: register operands only; the CPU has the features of the impl that expands this (module docs).
                 unsafe { $max(a, b) }
             }
             #[inline(always)]
             fn min(a: $r, b: $r) -> $r {
+                // SAFETY: register operands only; the CPU has the features of the impl that expands this (module docs).
                 unsafe { $min(a, b) }
             }
         };
@@ -867,16 +886,21 @@ mod x86 {
         const FMA: bool = true;
         #[inline(always)]
         unsafe fn load_ptr(p: *const f64) -> __m512d {
-            _mm512_loadu_pd(p)
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX-512 (module docs).
+            unsafe { _mm512_loadu_pd(p) }
         }
         #[inline(always)]
         unsafe fn store_ptr(p: *mut f64, v: __m512d) {
-            _mm512_storeu_pd(p, v)
+            // SAFETY: the caller guarantees `p .. p + W` is writable (the trait's contract); the CPU has AVX-512 (module docs).
+            unsafe { _mm512_storeu_pd(p, v) }
         }
         #[inline(always)]
         unsafe fn kload_ptr(p: *const u64) -> __mmask8 {
-            let v = _mm512_loadu_si512(p as *const _);
-            _mm512_test_epi64_mask(v, v)
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX-512 (module docs).
+            unsafe {
+                let v = _mm512_loadu_si512(p as *const _);
+                _mm512_test_epi64_mask(v, v)
+            }
         }
         arithmetic!(
             f64,
@@ -892,14 +916,17 @@ mod x86 {
         );
         #[inline(always)]
         fn abs(a: __m512d) -> __m512d {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_abs_pd(a) }
         }
         #[inline(always)]
         fn neg(a: __m512d) -> __m512d {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_xor_pd(a, _mm512_set1_pd(-0.0)) }
         }
         #[inline(always)]
         fn copysign(a: __m512d, s: __m512d) -> __m512d {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe {
                 // bitwise select: sign bit from s, the rest from a
                 let m = _mm512_set1_epi64(i64::MIN);
@@ -912,22 +939,27 @@ mod x86 {
         }
         #[inline(always)]
         fn round(a: __m512d) -> __m512d {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_roundscale_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(a) }
         }
         #[inline(always)]
         fn scale2(a: __m512d, k: __m512d) -> __m512d {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_scalef_pd(a, k) }
         }
         #[inline(always)]
         fn le(a: __m512d, b: __m512d) -> __mmask8 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_cmp_pd_mask::<_CMP_LE_OQ>(a, b) }
         }
         #[inline(always)]
         fn gt(a: __m512d, b: __m512d) -> __mmask8 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(a, b) }
         }
         #[inline(always)]
         fn select(k: __mmask8, a: __m512d, b: __m512d) -> __m512d {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_mask_blend_pd(k, b, a) }
         }
         #[inline(always)]
@@ -945,21 +977,25 @@ mod x86 {
         #[inline(always)]
         fn absmax(a: __m512d, b: __m512d) -> __m512d {
             // vrangepd, imm 0b1011: the larger magnitude, sign cleared
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_range_pd::<0b1011>(a, b) }
         }
         #[inline(always)]
         unsafe fn load_f32_ptr(p: *const f32) -> __m512d {
-            _mm512_cvtps_pd(_mm256_loadu_ps(p))
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX-512 (module docs).
+            unsafe { _mm512_cvtps_pd(_mm256_loadu_ps(p)) }
         }
         const TABLE16: bool = true;
         #[inline(always)]
         fn exp2_sixteenths(k_m: __m512d, k: __m512d) -> __m512d {
             let f = Self::lookup16(&super::EXP2_SIXTEENTHS, k_m);
             // vscalefpd multiplies by 2^floor(k/16) (k/16 is exact)
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_scalef_pd(f, _mm512_mul_pd(k, _mm512_set1_pd(1.0 / 16.0))) }
         }
         #[inline(always)]
         fn lookup16(t: &[f64; 16], j_m: __m512d) -> __m512d {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe {
                 // vpermt2pd: index bits 2..0 pick the element, bit 3 the half of the table
                 let p = t.as_ptr();
@@ -972,6 +1008,7 @@ mod x86 {
         }
         #[inline(always)]
         fn add_where(k: __mmask8, a: __m512d, b: __m512d) -> __m512d {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_mask_add_pd(a, k, a, b) }
         }
     }
@@ -984,17 +1021,22 @@ mod x86 {
         const FMA: bool = true;
         #[inline(always)]
         unsafe fn load_ptr(p: *const f32) -> __m512 {
-            _mm512_loadu_ps(p)
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX-512 (module docs).
+            unsafe { _mm512_loadu_ps(p) }
         }
         #[inline(always)]
         unsafe fn store_ptr(p: *mut f32, v: __m512) {
-            _mm512_storeu_ps(p, v)
+            // SAFETY: the caller guarantees `p .. p + W` is writable (the trait's contract); the CPU has AVX-512 (module docs).
+            unsafe { _mm512_storeu_ps(p, v) }
         }
         #[inline(always)]
         unsafe fn kload_ptr(p: *const u64) -> __mmask16 {
-            let a = _mm512_loadu_si512(p as *const _);
-            let b = _mm512_loadu_si512(p.add(8) as *const _);
-            (_mm512_test_epi64_mask(a, a) as u16) | ((_mm512_test_epi64_mask(b, b) as u16) << 8)
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX-512 (module docs).
+            unsafe {
+                let a = _mm512_loadu_si512(p as *const _);
+                let b = _mm512_loadu_si512(p.add(8) as *const _);
+                (_mm512_test_epi64_mask(a, a) as u16) | ((_mm512_test_epi64_mask(b, b) as u16) << 8)
+            }
         }
         arithmetic!(
             f32,
@@ -1010,14 +1052,17 @@ mod x86 {
         );
         #[inline(always)]
         fn abs(a: __m512) -> __m512 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_abs_ps(a) }
         }
         #[inline(always)]
         fn neg(a: __m512) -> __m512 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_xor_ps(a, _mm512_set1_ps(-0.0)) }
         }
         #[inline(always)]
         fn copysign(a: __m512, s: __m512) -> __m512 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe {
                 let m = _mm512_set1_epi32(i32::MIN);
                 _mm512_castsi512_ps(_mm512_ternarylogic_epi32::<0xCA>(
@@ -1029,22 +1074,27 @@ mod x86 {
         }
         #[inline(always)]
         fn round(a: __m512) -> __m512 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_roundscale_ps::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(a) }
         }
         #[inline(always)]
         fn scale2(a: __m512, k: __m512) -> __m512 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_scalef_ps(a, k) }
         }
         #[inline(always)]
         fn le(a: __m512, b: __m512) -> __mmask16 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_cmp_ps_mask::<_CMP_LE_OQ>(a, b) }
         }
         #[inline(always)]
         fn gt(a: __m512, b: __m512) -> __mmask16 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_cmp_ps_mask::<_CMP_GT_OQ>(a, b) }
         }
         #[inline(always)]
         fn select(k: __mmask16, a: __m512, b: __m512) -> __m512 {
+            // SAFETY: register operands only; the CPU has AVX-512 (module docs).
             unsafe { _mm512_mask_blend_ps(k, b, a) }
         }
         #[inline(always)]
@@ -1069,17 +1119,22 @@ mod x86 {
         const FMA: bool = true;
         #[inline(always)]
         unsafe fn load_ptr(p: *const f64) -> __m256d {
-            _mm256_loadu_pd(p)
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX2 and FMA (module docs).
+            unsafe { _mm256_loadu_pd(p) }
         }
         #[inline(always)]
         unsafe fn store_ptr(p: *mut f64, v: __m256d) {
-            _mm256_storeu_pd(p, v)
+            // SAFETY: the caller guarantees `p .. p + W` is writable (the trait's contract); the CPU has AVX2 and FMA (module docs).
+            unsafe { _mm256_storeu_pd(p, v) }
         }
         #[inline(always)]
         unsafe fn kload_ptr(p: *const u64) -> __m256d {
-            let v = _mm256_loadu_si256(p as *const _);
-            let z = _mm256_cmpeq_epi64(v, _mm256_setzero_si256());
-            _mm256_castsi256_pd(_mm256_xor_si256(z, _mm256_set1_epi64x(-1)))
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX2 and FMA (module docs).
+            unsafe {
+                let v = _mm256_loadu_si256(p as *const _);
+                let z = _mm256_cmpeq_epi64(v, _mm256_setzero_si256());
+                _mm256_castsi256_pd(_mm256_xor_si256(z, _mm256_set1_epi64x(-1)))
+            }
         }
         arithmetic!(
             f64,
@@ -1095,14 +1150,17 @@ mod x86 {
         );
         #[inline(always)]
         fn abs(a: __m256d) -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), a) }
         }
         #[inline(always)]
         fn neg(a: __m256d) -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_xor_pd(a, _mm256_set1_pd(-0.0)) }
         }
         #[inline(always)]
         fn copysign(a: __m256d, s: __m256d) -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe {
                 let m = _mm256_set1_pd(-0.0);
                 _mm256_or_pd(_mm256_andnot_pd(m, a), _mm256_and_pd(m, s))
@@ -1110,10 +1168,12 @@ mod x86 {
         }
         #[inline(always)]
         fn round(a: __m256d) -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_round_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(a) }
         }
         #[inline(always)]
         fn scale2(a: __m256d, k: __m256d) -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe {
                 // k + 1.5 · 2^52 holds k in its low mantissa bits (two's complement)
                 let shift = _mm256_set1_pd(6755399441055744.0);
@@ -1127,31 +1187,38 @@ mod x86 {
         }
         #[inline(always)]
         fn le(a: __m256d, b: __m256d) -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_cmp_pd::<_CMP_LE_OQ>(a, b) }
         }
         #[inline(always)]
         fn gt(a: __m256d, b: __m256d) -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(a, b) }
         }
         #[inline(always)]
         fn select(k: __m256d, a: __m256d, b: __m256d) -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_blendv_pd(b, a, k) }
         }
         #[inline(always)]
         fn ktrue() -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_castsi256_pd(_mm256_set1_epi64x(-1)) }
         }
         #[inline(always)]
         fn kbits(k: __m256d) -> u64 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_movemask_pd(k) as u64 }
         }
         #[inline(always)]
         fn kand(a: __m256d, b: __m256d) -> __m256d {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_and_pd(a, b) }
         }
         #[inline(always)]
         unsafe fn load_f32_ptr(p: *const f32) -> __m256d {
-            _mm256_cvtps_pd(_mm_loadu_ps(p))
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX2 and FMA (module docs).
+            unsafe { _mm256_cvtps_pd(_mm_loadu_ps(p)) }
         }
     }
 
@@ -1163,19 +1230,24 @@ mod x86 {
         const FMA: bool = true;
         #[inline(always)]
         unsafe fn load_ptr(p: *const f32) -> __m256 {
-            _mm256_loadu_ps(p)
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX2 and FMA (module docs).
+            unsafe { _mm256_loadu_ps(p) }
         }
         #[inline(always)]
         unsafe fn store_ptr(p: *mut f32, v: __m256) {
-            _mm256_storeu_ps(p, v)
+            // SAFETY: the caller guarantees `p .. p + W` is writable (the trait's contract); the CPU has AVX2 and FMA (module docs).
+            unsafe { _mm256_storeu_ps(p, v) }
         }
         #[inline(always)]
         unsafe fn kload_ptr(p: *const u64) -> __m256 {
-            let mut m = [0i32; 8];
-            for (k, x) in m.iter_mut().enumerate() {
-                *x = -((*p.add(k) != 0) as i32);
+            // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); the CPU has AVX2 and FMA (module docs).
+            unsafe {
+                let mut m = [0i32; 8];
+                for (k, x) in m.iter_mut().enumerate() {
+                    *x = -((*p.add(k) != 0) as i32);
+                }
+                _mm256_castsi256_ps(_mm256_loadu_si256(m.as_ptr() as *const _))
             }
-            _mm256_castsi256_ps(_mm256_loadu_si256(m.as_ptr() as *const _))
         }
         arithmetic!(
             f32,
@@ -1191,14 +1263,17 @@ mod x86 {
         );
         #[inline(always)]
         fn abs(a: __m256) -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_andnot_ps(_mm256_set1_ps(-0.0), a) }
         }
         #[inline(always)]
         fn neg(a: __m256) -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_xor_ps(a, _mm256_set1_ps(-0.0)) }
         }
         #[inline(always)]
         fn copysign(a: __m256, s: __m256) -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe {
                 let m = _mm256_set1_ps(-0.0);
                 _mm256_or_ps(_mm256_andnot_ps(m, a), _mm256_and_ps(m, s))
@@ -1206,10 +1281,12 @@ mod x86 {
         }
         #[inline(always)]
         fn round(a: __m256) -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_round_ps::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(a) }
         }
         #[inline(always)]
         fn scale2(a: __m256, k: __m256) -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe {
                 let ki = _mm256_cvtps_epi32(k);
                 _mm256_castsi256_ps(_mm256_add_epi32(
@@ -1220,26 +1297,32 @@ mod x86 {
         }
         #[inline(always)]
         fn le(a: __m256, b: __m256) -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_cmp_ps::<_CMP_LE_OQ>(a, b) }
         }
         #[inline(always)]
         fn gt(a: __m256, b: __m256) -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_cmp_ps::<_CMP_GT_OQ>(a, b) }
         }
         #[inline(always)]
         fn select(k: __m256, a: __m256, b: __m256) -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_blendv_ps(b, a, k) }
         }
         #[inline(always)]
         fn ktrue() -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_castsi256_ps(_mm256_set1_epi32(-1)) }
         }
         #[inline(always)]
         fn kbits(k: __m256) -> u64 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_movemask_ps(k) as u64 }
         }
         #[inline(always)]
         fn kand(a: __m256, b: __m256) -> __m256 {
+            // SAFETY: register operands only; the CPU has AVX2 and FMA (module docs).
             unsafe { _mm256_and_ps(a, b) }
         }
     }
