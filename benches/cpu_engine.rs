@@ -1,7 +1,9 @@
 //! CPU engine throughput (variant-steps per second) on the reference map of issue 7
 //! (`sweeps/bench-bilinear-map.toml`: 32 amplitudes x 128 frequencies, RK4 at 4 kHz, first
 //! harmonic of sprung displacement over the second half, observers every 4th step), for three
-//! models, f64 and f32, on 1 and 2 threads:
+//! models, f64 and f32, on 1, 2, 4, ... threads up to every core of the machine (the scaling
+//! of `docs/cpu-engine.md`, "Beyond two cores"), and in f64 on every instruction set this CPU
+//! runs (AVX-512, AVX2, portable side by side):
 //!
 //! - `linear`: the map's car with a linear damper (2000 N s/m);
 //! - `bilinear`: the map itself;
@@ -16,7 +18,7 @@
 //! `frfsweep run sweeps/bench-bilinear-map.toml` (BENCHMARKS.md).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use frfsweep::engine::block::BlockEngine;
+use frfsweep::engine::block::{BlockEngine, Isa};
 use frfsweep::engine::{CpuEngine, Engine, Job, Precision};
 use frfsweep::sweep::SweepFile;
 use std::time::Duration;
@@ -59,6 +61,16 @@ fn pool(threads: usize) -> rayon::ThreadPool {
         .expect("thread pool")
 }
 
+/// 1, 2, 4, ... threads, and every core of this machine.
+fn thread_counts() -> Vec<usize> {
+    let all = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut t: Vec<usize> = std::iter::successors(Some(1), |&n| Some(n * 2))
+        .take_while(|&n| n < all)
+        .collect();
+    t.push(all);
+    t
+}
+
 fn cpu_engine(c: &mut Criterion) {
     let mut g = c.benchmark_group("cpu_engine");
     g.sample_size(10)
@@ -70,9 +82,21 @@ fn cpu_engine(c: &mut Criterion) {
         g.throughput(Throughput::Elements(steps));
         for precision in [Precision::F64, Precision::F32] {
             let engine = BlockEngine::new(precision);
-            for threads in [1, 2] {
+            for threads in thread_counts() {
                 let p = pool(threads);
                 let id = BenchmarkId::new(model, format!("{}-{threads}t", engine.name()));
+                g.bench_function(id, |b| {
+                    b.iter(|| p.install(|| engine.run(&jobs).expect("run")))
+                });
+            }
+        }
+        // the narrower instruction sets of this CPU, f64, on every core
+        if model != "linear" {
+            let all = *thread_counts().last().expect("one count");
+            let p = pool(all);
+            for isa in Isa::runnable().into_iter().skip(1) {
+                let engine = BlockEngine::with_isa(Precision::F64, isa).expect("runnable");
+                let id = BenchmarkId::new(model, format!("{}-{all}t", engine.name()));
                 g.bench_function(id, |b| {
                     b.iter(|| p.install(|| engine.run(&jobs).expect("run")))
                 });
@@ -84,7 +108,9 @@ fn cpu_engine(c: &mut Criterion) {
     let steps: u64 = jobs.iter().map(|j| j.steps).sum();
     g.throughput(Throughput::Elements(steps));
     let engine = CpuEngine::new(Precision::F64);
-    for threads in [1, 2] {
+    let mut ends = vec![1, *thread_counts().last().expect("one count")];
+    ends.dedup();
+    for threads in ends {
         let p = pool(threads);
         let id = BenchmarkId::new("bilinear", format!("{}-{threads}t", engine.name()));
         g.bench_function(id, |b| {

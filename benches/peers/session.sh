@@ -13,6 +13,7 @@ for _ in 1 2 3; do
 done
 (cd benches/peers && python3 numba_tuned.py 1 3)
 for _ in 1 2 3; do run sweeps/bench-nonlinear-map.toml --engine cpu; done
+(cd benches/peers && python3 numba_nonlinear.py 2 3)
 run sweeps/bench-bilinear-map.toml --engine cpu-reference
 run sweeps/bench-bilinear-map.toml --engine gpu
 (cd benches/peers && python3 numba_plain.py 2 1)
