@@ -52,6 +52,14 @@ enum Command {
         /// across variants), cpu-reference (scalar reference engine) or gpu.
         #[arg(long, default_value = "auto")]
         engine: frfsweep::select::EngineChoice,
+        /// Override a key of the file, e.g. `--set excitation.harmonics=3` (repeatable; as the
+        /// studies' --set).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output formats, comma separated: npy, csv, png, svg (or `none`); overrides the
+        /// file's `outputs.formats`.
+        #[arg(long, value_delimiter = ',')]
+        formats: Option<Vec<String>>,
     },
     /// List the GPU adapters wgpu finds (honours WGPU_BACKEND).
     Devices,
@@ -243,11 +251,27 @@ fn main() -> std::process::ExitCode {
     match real_main() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            // `{:#}` prints the whole chain on one line, without a backtrace.
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", one_line(&e));
             std::process::ExitCode::FAILURE
         }
     }
+}
+
+/// The error's chain on one line (as `{:#}`), each cause once: a message that already ends
+/// with its cause's text (`path: No such file` over the same `No such file`) is not repeated.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if out.ends_with(&c) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&c);
+    }
+    out
 }
 
 /// Mesa's drivers complain on stderr when `XDG_RUNTIME_DIR` is unset: give them a private one.
@@ -280,8 +304,14 @@ fn real_main() -> Result<()> {
             overwrite,
             engine,
             allow_large,
+            set,
+            formats,
         } => {
-            let f = load(&file)?;
+            let f = frfsweep::study::with_overrides(load(&file)?, &set)?;
+            let f = match &formats {
+                Some(names) => frfsweep::study::with_formats(f, names)?,
+                None => f,
+            };
             let (engine, notice) = frfsweep::select::select(engine, f.spec.integration.precision)?;
             let batch_size = batch_size.unwrap_or_else(|| engine.preferred_batch_size());
             let threads = rayon::current_num_threads();
@@ -310,13 +340,15 @@ fn real_main() -> Result<()> {
                     v.agreement.first().map(|a| a.points).unwrap_or(0)
                 );
                 for a in &v.agreement {
+                    // stepped sine has no coherence: say nothing rather than "NaN"
+                    let coherence = if a.min_coherence.is_finite() {
+                        format!(", min coherence {:.5}", a.min_coherence)
+                    } else {
+                        String::new()
+                    };
                     println!(
-                        "  {:<24} worst gain error {:.3e} at {:.3} Hz, worst phase error {:.2e} rad, min coherence {:.5}",
-                        a.response,
-                        a.worst_gain_error,
-                        a.at_frequency,
-                        a.worst_phase_error,
-                        a.min_coherence
+                        "  {:<24} worst gain error {:.3e} at {:.3} Hz, worst phase error {:.2e} rad{coherence}",
+                        a.response, a.worst_gain_error, a.at_frequency, a.worst_phase_error,
                     );
                 }
             }
@@ -400,11 +432,17 @@ fn real_main() -> Result<()> {
                     .map(|m| format!("; {} available", budget::bytes(m as u128)))
                     .unwrap_or_default()
             );
+            // a rate measured here, on the engine `run --engine cpu` uses
+            let engine = frfsweep::select::cpu(f.spec.integration.precision);
+            let cal = frfsweep::run::calibrate::calibrate(engine.as_ref(), &f)?;
             println!(
-                "  time            about {} at {:.0e} variant-steps/s on {} threads (assumed)",
-                budget::duration(est.seconds),
-                budget::ASSUMED_STEPS_PER_THREAD * est.threads as f64,
-                est.threads
+                "  estimated time: about {} at {:.2e} variant-steps/s, the rate measured here by a calibration run ({} variants, {:.2e} variant-steps on {} in {:.2} s)",
+                budget::duration(est.steps_total / cal.rate()),
+                cal.rate(),
+                cal.variants,
+                cal.steps as f64,
+                cal.engine,
+                cal.seconds
             );
             for e in est.exceeded(&f, &limits) {
                 println!("  OVER A LIMIT (--allow-large): {e}");

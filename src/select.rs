@@ -69,7 +69,7 @@ fn reference(precision: Precision) -> Box<dyn Engine> {
 
 fn precision_note(precision: Precision) -> &'static str {
     match precision {
-        Precision::F64 => "; the GPU integrates in f32 (the sweep's f64 applies on the CPU)",
+        Precision::F64 => "; f32 on the GPU",
         Precision::F32 => "",
     }
 }
@@ -96,34 +96,59 @@ pub fn select(choice: EngineChoice, precision: Precision) -> Result<(Box<dyn Eng
             );
             Ok((Box::new(g), n))
         }
-        EngineChoice::Auto => match GpuEngine::new() {
+        EngineChoice::Auto => {
             // A software rasterizer (llvmpipe/lavapipe) runs the f32 shader on the same cores as
             // the CPU engine: auto keeps the CPU engine (and the sweep's precision) there;
             // --engine gpu picks it (on the bilinear bench map it ran at 4e7 variant-steps/s in
-            // f32, the block CPU engine at 6e8 in f64: BENCHMARKS.md).
-            Ok(g) if g.adapter().device_type.eq_ignore_ascii_case("cpu") => {
-                let c = cpu(precision);
-                let n = format!(
-                    "engine: {} (--engine auto: the only adapter, {}, is a software rasterizer on these same CPU cores; auto keeps the CPU engine and the sweep's precision; --engine gpu runs the f32 shader on it)",
-                    c.name(),
-                    g.adapter().name
-                );
-                Ok((c, n))
+            // f32, the block CPU engine at 6e8 in f64: BENCHMARKS.md). The adapter is looked at
+            // before a device is opened, so that choosing the CPU costs no device or pipeline.
+            match crate::gpu::device::preferred_adapter() {
+                None => {
+                    let c = cpu(precision);
+                    let n = format!("engine: {} (auto: no GPU adapter)", c.name());
+                    return Ok((c, n));
+                }
+                Some(a) if a.device_type.eq_ignore_ascii_case("cpu") => {
+                    let c = cpu(precision);
+                    let n = format!(
+                        "engine: {} (auto: the only GPU, {}, is software; --engine gpu to use it)",
+                        c.name(),
+                        short(&a.name)
+                    );
+                    return Ok((c, n));
+                }
+                Some(_) => {}
             }
-            Ok(g) => {
-                let n = format!(
-                    "engine: {} (--engine auto: a GPU adapter is available){}",
-                    g.name(),
-                    precision_note(precision)
-                );
-                Ok((Box::new(FallbackEngine::new(g, behind_gpu(precision))), n))
+            match GpuEngine::new() {
+                Ok(g) => {
+                    let n = format!(
+                        "engine: {} (auto: GPU found){}",
+                        g.name(),
+                        precision_note(precision)
+                    );
+                    Ok((Box::new(FallbackEngine::new(g, behind_gpu(precision))), n))
+                }
+                Err(e) => {
+                    let c = cpu(precision);
+                    let n = format!(
+                        "engine: {} (auto: GPU unusable: {})",
+                        c.name(),
+                        short(&e.to_string())
+                    );
+                    Ok((c, n))
+                }
             }
-            Err(e) => {
-                let c = cpu(precision);
-                let n = format!("engine: {} (--engine auto: {e})", c.name());
-                Ok((c, n))
-            }
-        },
+        }
+    }
+}
+
+/// The first 60 characters of `s` (adapter names and driver errors run long).
+fn short(s: &str) -> String {
+    let first = s.lines().next().unwrap_or("");
+    if first.chars().count() <= 60 {
+        first.to_string()
+    } else {
+        format!("{}...", first.chars().take(57).collect::<String>())
     }
 }
 

@@ -60,14 +60,27 @@ fn report_of_a_run_directory() {
     for f in &r.report.figures {
         assert!(f.ends_with(".png"));
         assert!(md.contains(&format!("]({f})")), "{f} not in report.md");
+        // embedded, not linked: the SVG twin as a data: URI
         assert!(
-            html.contains(&format!("<img src=\"{f}\"")),
-            "{f} not in report.html"
+            html.contains(&format!("<img src=\"data:image/svg+xml;base64,"))
+                && html.contains(&format!("alt=\"{f}\"")),
+            "{f} not embedded in report.html"
         );
     }
+    assert_eq!(
+        html.matches("<img src=\"data:image/").count(),
+        r.report.figures.len(),
+        "every figure is a data: URI"
+    );
     assert!(md.contains("| sprung_displacement |"));
     assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
-    assert!(!html.contains("<script") && !html.contains("http"));
+    assert!(!html.contains("<script") && !html.contains("://") && !html.contains("href="));
+    assert!(html.contains(report::CSP));
+    // result numbers: the resonances of the linear car (body about 1.2 Hz in the paper's car)
+    // and the shares of lift-off, and the sweep file itself
+    assert!(html.contains("Resonances"), "no resonance table");
+    assert!(html.contains("Lift-off and bump-stop shares"));
+    assert!(html.contains("<h2>Sweep file</h2>"));
     // The report does not list itself.
     let again = report::run(&run_dir).unwrap();
     assert!(again

@@ -38,10 +38,13 @@ impl CpuEngine {
 
     /// Runs one variant.
     pub fn run_one(&self, job: &Job) -> VariantResult {
-        match self.precision {
+        let r = match self.precision {
             Precision::F64 => simulate::<f64>(&job.system, job),
             Precision::F32 => simulate::<f32>(&job.system.cast::<f32>(), job),
-        }
+        };
+        super::progress::stepped(job.steps);
+        super::progress::finished(1);
+        r
     }
 }
 

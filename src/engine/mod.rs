@@ -5,6 +5,7 @@
 pub mod block;
 pub mod cpu;
 pub mod job;
+pub mod progress;
 pub mod rk4;
 
 pub use cpu::CpuEngine;

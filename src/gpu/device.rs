@@ -147,6 +147,20 @@ pub fn list_adapters() -> Vec<AdapterSummary> {
         .collect()
 }
 
+/// The adapter [`GpuContext::new`] would open, without opening it (no device, no pipeline):
+/// what `--engine auto` looks at before it decides. `None` without an adapter.
+pub fn preferred_adapter() -> Option<AdapterSummary> {
+    let inst = instance();
+    pollster::block_on(inst.request_adapter(&wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::HighPerformance,
+        force_fallback_adapter: false,
+        compatible_surface: None,
+        apply_limit_buckets: false,
+    }))
+    .ok()
+    .map(|a| summary(&a))
+}
+
 /// Device-side failures recorded by wgpu's callbacks.
 #[derive(Debug, Default)]
 struct Failures {

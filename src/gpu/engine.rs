@@ -369,6 +369,9 @@ impl GpuEngine {
                 &staging,
                 &hist_staging,
             )?;
+            // progress: once per sub-batch, when its results are on the host
+            crate::engine::progress::stepped(jobs[start..end].iter().map(|j| j.steps).sum());
+            crate::engine::progress::finished((end - start) as u64);
             out.extend(res);
         }
         Ok(out)

@@ -577,7 +577,12 @@ impl crate::engine::Engine for MirrorF32Engine {
         let batch = Batch::new(jobs, &Schedule::MIRROR)?;
         jobs.par_iter()
             .enumerate()
-            .map(|(i, j)| simulate(&batch, i, j))
+            .map(|(i, j)| {
+                let r = simulate(&batch, i, j);
+                crate::engine::progress::stepped(j.steps);
+                crate::engine::progress::finished(1);
+                r
+            })
             .collect()
     }
 

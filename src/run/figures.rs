@@ -13,12 +13,24 @@ use std::path::Path;
 /// At most this many variants are overlaid in one Bode plot or PDF plot.
 const MAX_OVERLAY: usize = 8;
 
+/// A variant's legend entry: every axis as `name = value unit`, rounded
+/// ([`super::names::assignment`]).
 fn label(file: &SweepFile, i: usize) -> String {
-    file.label(i, "simulated")
+    if file.axes.is_empty() {
+        return "simulated".into();
+    }
+    file.axes
+        .iter()
+        .zip(file.parameters(i))
+        .map(|(a, v)| super::names::assignment(&a.parameter, v))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
-fn fmt_value(v: f64) -> String {
-    crate::output::table::short_number(v)
+/// An axis's values in its display unit ([`super::names::quantity`]).
+fn shown(p: &str, values: &[f64]) -> Vec<f64> {
+    let s = super::names::quantity(p).scale;
+    values.iter().map(|v| v * s).collect()
 }
 
 /// Evenly spread indices, at most `n` of `0..len`.
@@ -131,7 +143,7 @@ pub fn write(
                     &HeatMap {
                         title: format!("{name}: H1 gain of {} (chirp per level)", r.name()),
                         x: keep.iter().map(|&j| freqs[j]).collect(),
-                        y: a.values.clone(),
+                        y: shown(&a.parameter, &a.values),
                         z,
                         x_label: "Frequency [Hz]".into(),
                         y_label: axis_label(&a.parameter),
@@ -160,8 +172,8 @@ pub fn write(
                 out(&format!("map_gain_{}", r.name())),
                 &HeatMap {
                     title: format!("{name}: first-harmonic gain of {}", r.name()),
-                    x: xa.values.clone(),
-                    y: ya.values.clone(),
+                    x: shown(&xa.parameter, &xa.values),
+                    y: shown(&ya.parameter, &ya.values),
                     z: z.clone(),
                     x_label: axis_label(&xa.parameter),
                     y_label: axis_label(&ya.parameter),
@@ -176,12 +188,8 @@ pub fn write(
                 .into_iter()
                 .map(|j| {
                     Series::new(
-                        format!(
-                            "{} = {}",
-                            ya.parameter.rsplit('.').next().unwrap_or(""),
-                            fmt_value(ya.values[j])
-                        ),
-                        xa.values.clone(),
+                        super::names::assignment(&ya.parameter, ya.values[j]),
+                        shown(&xa.parameter, &xa.values),
                         z[j * nx..(j + 1) * nx].to_vec(),
                     )
                     .phase(
@@ -193,7 +201,11 @@ pub fn write(
                 })
                 .collect();
             if xa.parameter == "excitation.frequency" {
-                let title = format!("{name}: {} at selected {}", r.name(), ya.parameter);
+                let title = format!(
+                    "{name}: {} at selected {}",
+                    r.name(),
+                    super::names::quantity(&ya.parameter).name.to_lowercase()
+                );
                 record(plot::bode(
                     out(&format!("bode_{}", r.name())),
                     &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
@@ -233,6 +245,22 @@ pub fn write(
         } else {
             spread(res.variants.len(), MAX_OVERLAY)
         };
+        // the deflection axis spans the bins the drawn curves reach (one empty bin either side),
+        // not the histogram's whole configured range
+        let used = |c: &Vec<u64>| {
+            let first = c.iter().position(|&n| n > 0)?;
+            let last = c.iter().rposition(|&n| n > 0)?;
+            Some((first, last))
+        };
+        let (lo, hi) = pick
+            .iter()
+            .filter_map(|&i| res.variants[i].histogram.as_ref().and_then(used))
+            .fold((usize::MAX, 0), |(a, b), (f, l)| (a.min(f), b.max(l)));
+        let (lo, hi) = if lo > hi {
+            (0, centres.len().saturating_sub(1))
+        } else {
+            (lo.saturating_sub(1), (hi + 1).min(centres.len() - 1))
+        };
         let series = pick
             .iter()
             .filter_map(|&i| {
@@ -240,8 +268,9 @@ pub fn write(
                 let total: u64 = c.iter().sum::<u64>().max(1);
                 Some(XySeries::new(
                     label(file, i),
-                    centres.iter().map(|x| x * 1000.0).collect(),
-                    c.iter()
+                    centres[lo..=hi].iter().map(|x| x * 1000.0).collect(),
+                    c[lo..=hi]
+                        .iter()
                         .map(|&n| n as f64 / (total as f64 * w * 1000.0))
                         .collect(),
                 ))
@@ -285,9 +314,5 @@ fn first_spectra<'a>(res: &'a SweepResults, with: &[usize]) -> &'a super::result
 }
 
 fn axis_label(p: &str) -> String {
-    match p {
-        "excitation.frequency" => "Frequency [Hz]".into(),
-        "excitation.amplitude" => "Road amplitude [m]".into(),
-        other => other.to_string(),
-    }
+    super::names::axis_label(p)
 }

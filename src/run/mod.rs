@@ -1,11 +1,14 @@
 //! Running a sweep file: expand the variants, integrate them in batches, reduce each to its
 //! metrics as it finishes, write the run directory.
 
+pub mod calibrate;
 pub mod figures;
+pub mod names;
 pub mod progress;
 pub mod results;
 pub mod rundir;
 pub mod store;
+pub mod summary;
 pub mod validation;
 pub mod writer;
 
@@ -147,6 +150,23 @@ pub fn simulate_on(
     file: &SweepFile,
     opts: &RunOptions,
 ) -> Result<SweepResults> {
+    let plans = plans(file)?;
+    announce(&plans);
+    simulate_planned(engine, file, opts, plans)
+}
+
+/// Tells the progress hook ([`crate::engine::progress`]) about the work of `plans`.
+pub fn announce(plans: &[Plan]) {
+    crate::engine::progress::expect(plans.len() as u64, plans.iter().map(|p| p.steps).sum());
+}
+
+/// [`simulate_on`] with the file's plans built (and announced, [`announce`]) by the caller.
+pub fn simulate_planned(
+    engine: &dyn Engine,
+    file: &SweepFile,
+    opts: &RunOptions,
+    plans: Vec<Plan>,
+) -> Result<SweepResults> {
     let record: std::collections::HashSet<usize> =
         file.spec.outputs.record.iter().copied().collect();
     let mut roads = RoadCache::default();
@@ -155,10 +175,9 @@ pub fn simulate_on(
     let batch = opts.batch_size.max(1);
     for lo in (0..file.len()).step_by(batch) {
         let hi = (lo + batch).min(file.len());
-        variants.extend(run_batch(engine, file, lo..hi, &record, &mut roads)?);
+        variants.extend(integrate(engine, file, lo..hi, &record, &mut roads, false)?);
     }
     let integrate_seconds = start.elapsed().as_secs_f64();
-    let plans = plans(file)?;
     Ok(SweepResults {
         responses: plans[0].responses.clone(),
         histogram_edges: plans[0]
@@ -333,6 +352,7 @@ pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Resul
             });
         }
         let t = Instant::now();
+        bar.begin_batch(done_variants);
         let metrics = run_batch(engine, file, range.clone(), &record, &mut roads)?;
         let seconds = t.elapsed().as_secs_f64();
         // After the batch: an engine that falls back says so in its name from then on.
@@ -494,7 +514,8 @@ pub struct RoadCache {
     )>,
 }
 
-/// Integrates variants `range` of `file` and reduces them to their metrics.
+/// Integrates variants `range` of `file` and reduces them to their metrics (announcing the
+/// batch to the progress hook, [`crate::engine::progress::expect`]).
 pub fn run_batch(
     engine: &dyn Engine,
     file: &SweepFile,
@@ -502,11 +523,25 @@ pub fn run_batch(
     record: &std::collections::HashSet<usize>,
     roads: &mut RoadCache,
 ) -> Result<Vec<VariantMetrics>> {
+    integrate(engine, file, range, record, roads, true)
+}
+
+fn integrate(
+    engine: &dyn Engine,
+    file: &SweepFile,
+    range: std::ops::Range<usize>,
+    record: &std::collections::HashSet<usize>,
+    roads: &mut RoadCache,
+    announce_batch: bool,
+) -> Result<Vec<VariantMetrics>> {
     let mut plans: Vec<Plan> = range
         .clone()
         .into_par_iter()
         .map(|i| file.plan(i))
         .collect::<Result<_>>()?;
+    if announce_batch {
+        announce(&plans);
+    }
     if engine.tabulated_roads() {
         tabulate_roads(&mut plans, roads);
     }

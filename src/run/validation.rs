@@ -62,7 +62,8 @@ pub fn against_analytic(
     res: &SweepResults,
     band: Option<[f64; 2]>,
 ) -> Option<Validation> {
-    let band = band.map(|b| (b[0], b[1])).unwrap_or((0.0, f64::INFINITY));
+    let given = band.map(|b| (b[0], b[1]));
+    let band = given.unwrap_or((0.0, f64::INFINITY));
     let resp: Vec<(usize, Response, analytic::Response)> = res
         .responses
         .iter()
@@ -118,6 +119,13 @@ pub fn against_analytic(
     if rows.is_empty() {
         return None;
     }
+    // Without `outputs.compare_band` the band is the one the points span (not 0-inf).
+    let band = given.unwrap_or_else(|| {
+        rows.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
+                (lo.min(r.frequency), hi.max(r.frequency))
+            })
+    });
     let agreement = resp
         .iter()
         .enumerate()

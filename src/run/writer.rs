@@ -449,6 +449,7 @@ pub fn write(
             "band_hz": [v.band.0, v.band.1],
             "responses": v.agreement,
         })),
+        "results": super::summary::results(file, res),
         "files": files,
     });
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Other(e.to_string()))?;

@@ -175,6 +175,7 @@ pub fn run(o: &AblateOptions) -> Result<AblateReport> {
             })
         })
         .collect::<Result<_>>()?;
+    crate::run::progress::stage("the damper with and without friction and hysteresis");
     let results = super::simulate_many(&files)?;
     let sets: Vec<FrfSet> = results
         .iter()

@@ -63,6 +63,9 @@ pub struct CommonArgs {
     /// Figure formats, comma separated: png, svg (or `none`).
     #[arg(long, value_delimiter = ',', default_value = "png,svg")]
     pub formats: Vec<String>,
+    /// No progress output on stderr.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// The reference as one variant of the file, and its resonance bands.
@@ -396,8 +399,28 @@ fn bilinear_options(
     })
 }
 
-/// Runs a study command and prints its key numbers.
+/// Runs a study command and prints its key numbers; progress goes to stderr
+/// ([`crate::run::progress`]) unless `--quiet`.
 pub fn dispatch(cmd: StudyCommand) -> Result<()> {
+    let (name, quiet) = match &cmd {
+        StudyCommand::Fit {
+            model: FitCommand::Linear(a),
+        } => ("fit linear", a.common.quiet),
+        StudyCommand::Fit {
+            model: FitCommand::Bilinear(a),
+        } => ("fit bilinear", a.common.quiet),
+        StudyCommand::Ablate(a) => ("ablate", a.common.quiet),
+        StudyCommand::Eusama(a) => ("eusama", a.common.quiet),
+        StudyCommand::Optimize(a) => ("optimize", a.common.quiet),
+        StudyCommand::Report(_) => ("report", true),
+    };
+    let mut bar = crate::run::progress::Bar::study(name, quiet);
+    let r = run_study(cmd);
+    bar.finish();
+    r
+}
+
+fn run_study(cmd: StudyCommand) -> Result<()> {
     match cmd {
         StudyCommand::Fit {
             model: FitCommand::Linear(a),
@@ -426,6 +449,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 out,
                 formats: crate::commands::parse_formats(&a.common.formats)?,
             })?;
+            crate::run::progress::finish_current();
             println!(
                 "natural frequencies: body {:.3} Hz, wheel hop {:.3} Hz",
                 r.bands.body_hz, r.bands.wheel_hop_hz
@@ -470,6 +494,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 crate::commands::parse_formats(&a.common.formats)?,
             )?;
             let s = fit_bilinear::run(&o)?;
+            crate::run::progress::finish_current();
             let b = s.best;
             println!(
                 "FRF fit:  c_low {} N s/m, c_high {} N s/m, knee {} m/s; residual {} dB ({}), {} / {} / {} dB (sprung / unsprung / whole)",
@@ -556,6 +581,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 out: out.clone(),
                 formats: crate::commands::parse_formats(&a.common.formats)?,
             })?;
+            crate::run::progress::finish_current();
             println!(
                 "residual [dB] against the full damper (sprung / unsprung / whole band), largest deviation:"
             );
@@ -591,6 +617,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 out,
                 formats: crate::commands::parse_formats(&a.common.formats)?,
             })?;
+            crate::run::progress::finish_current();
             println!("variant  W [N]   F_min [N]  EU [%]  rating              f(F_min) [Hz]  EU from FRF [%]");
             for x in r.results.iter().take(40) {
                 println!(
@@ -638,6 +665,7 @@ pub fn dispatch(cmd: StudyCommand) -> Result<()> {
                 out: out.clone(),
                 formats: crate::commands::parse_formats(&a.common.formats)?,
             })?;
+            crate::run::progress::finish_current();
             for (c, cond) in r.conditions.iter().enumerate() {
                 println!(
                     "{:<24} {} variants, {} feasible, Pareto front {}",

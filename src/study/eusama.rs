@@ -247,6 +247,9 @@ pub fn evaluate(
                 })
             })
             .collect::<Result<_>>()?;
+        if start == 0 {
+            crate::run::progress::stage_of("EUSAMA test", n as u64);
+        }
         let results = super::simulate_many(&files)?;
         for (k, res) in results.into_iter().enumerate() {
             let i = start + k;

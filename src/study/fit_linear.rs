@@ -156,6 +156,7 @@ pub struct FitLinearReport {
 pub fn reference_frf(file: &SweepFile, measured: Option<&Measured>) -> Result<FrfSet> {
     match measured {
         None => {
+            crate::run::progress::stage("reference (the nonlinear model)");
             let res = super::simulate(file)?;
             frf::spectral_band(&res, &file.source.name)?;
             FrfSet::from_variant(format!("nonlinear ({})", file.spec.name), &res, 0)
@@ -254,6 +255,7 @@ pub(crate) fn run_candidates(
         }
         Ok(())
     })?;
+    crate::run::progress::stage(name);
     let res = super::simulate(&file)?;
     let sets = (0..res.variants.len())
         .map(|i| FrfSet::from_variant(format!("{name} {i}"), &res, i).ok())

@@ -124,6 +124,21 @@ pub fn with_overrides(base: SweepFile, sets: &[String]) -> Result<SweepFile> {
     })
 }
 
+/// `base` with `outputs.formats` replaced by `names` (`npy`, `csv`, `png`, `svg`; `none` for
+/// none): `run --formats`. The names are checked as the file's own are.
+pub fn with_formats(base: SweepFile, names: &[String]) -> Result<SweepFile> {
+    let list: Vec<toml::Value> = names
+        .iter()
+        .map(|n| n.trim())
+        .filter(|n| !n.is_empty() && *n != "none")
+        .map(|n| toml::Value::String(n.to_string()))
+        .collect();
+    let name = format!("{} (with --formats {})", base.source.name, names.join(","));
+    derive(&base, &name, |t| {
+        set_value(t, "outputs.formats", toml::Value::Array(list))
+    })
+}
+
 /// Variant `index` of `file` as a file of its own (axes applied and removed).
 pub fn single_variant(file: &SweepFile, index: usize) -> Result<SweepFile> {
     if index >= file.len() {
@@ -175,8 +190,26 @@ pub fn simulate(file: &SweepFile) -> Result<SweepResults> {
 }
 
 /// Runs several sweeps at once (their variants share the cores), results in the same order.
+/// Every file's work is announced to the progress hook before any starts, so that a stage's
+/// share done does not fall back as files begin.
 pub fn simulate_many(files: &[SweepFile]) -> Result<Vec<SweepResults>> {
-    files.par_iter().map(simulate).collect()
+    let plans: Vec<Vec<crate::sweep::Plan>> =
+        files.iter().map(run::plans).collect::<Result<_>>()?;
+    for p in &plans {
+        run::announce(p);
+    }
+    let opts = RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
+    files
+        .par_iter()
+        .zip(plans)
+        .map(|(f, p)| {
+            let engine = crate::select::cpu(f.spec.integration.precision);
+            run::simulate_planned(engine.as_ref(), f, &opts, p)
+        })
+        .collect()
 }
 
 /// Seconds since `t0`.

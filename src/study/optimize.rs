@@ -396,6 +396,7 @@ pub fn run(o: &OptimizeOptions) -> Result<OptimizeReport> {
                 ));
             }
         }
+        crate::run::progress::stage(&format!("roads: {}", c.label));
         let res = super::simulate(&f)?;
         steps += res.variants.iter().map(|v| v.steps).sum::<u64>();
         let psd = if o.weighting {

@@ -1,7 +1,13 @@
 //! `frfsweep report DIR`: `report.md` and `report.html` of a run or study directory, from its
-//! `manifest.json`: the key numbers as tables, every PNG figure, and the list of files, so a
-//! result can be read without a notebook. The HTML is self-contained apart from the image
-//! files it shows (no scripts, no external styles).
+//! `manifest.json`: the result numbers as tables (a run's resonances, analytic errors, lift-off
+//! and bump-stop shares; a study's fitted values, rankings and Pareto members), every figure,
+//! the sweep file and the list of files, so a result can be read without a notebook.
+//!
+//! `report.html` is one self-contained file, to be mailed or moved: every figure is embedded as
+//! a `data:` URI (the SVG when the directory has one, else the PNG), there are no scripts, no
+//! links and no external styles, and its Content-Security-Policy
+//! (`default-src 'none'; img-src data:; style-src 'unsafe-inline'`) makes a browser refuse
+//! any request outside the page. `report.md` links the files beside it.
 
 use crate::error::{Error, Result};
 use crate::output::write_string;
@@ -31,6 +37,8 @@ pub struct Report {
     pub tables: Vec<ReportTable>,
     /// PNG figures (file names in the directory).
     pub figures: Vec<String>,
+    /// The sweep file the run read (a run's `spec_text`, else a `.toml` in the directory).
+    pub sweep_text: Option<String>,
     /// Every file with its size (bytes).
     pub files: Vec<(String, u64)>,
 }
@@ -200,6 +208,9 @@ fn run_tables(m: &Value) -> Vec<ReportTable> {
             rows,
         });
     }
+    if let Some(r) = m.get("results").filter(|r| !r.is_null()) {
+        t.extend(result_tables(r));
+    }
     if let Some(r) = m.get("responses").and_then(Value::as_array) {
         t.push(ReportTable {
             title: "Responses".into(),
@@ -213,6 +224,92 @@ fn run_tables(m: &Value) -> Vec<ReportTable> {
                         .collect()
                 })
                 .collect(),
+        });
+    }
+    t
+}
+
+/// The tables of a run's `results` ([`crate::run::summary`]).
+fn result_tables(r: &Value) -> Vec<ReportTable> {
+    let mut t = Vec::new();
+    let num = |v: Option<&Value>| {
+        v.and_then(Value::as_f64)
+            .map(super::fmt)
+            .unwrap_or_else(|| "-".into())
+    };
+    if let Some(rs) = r.get("resonances").and_then(Value::as_array) {
+        let rows: Vec<Vec<String>> = rs
+            .iter()
+            .map(|x| {
+                let peaks = x
+                    .get("peaks")
+                    .and_then(Value::as_array)
+                    .cloned()
+                    .unwrap_or_default();
+                let unit = x.get("frf_unit").map(cell).unwrap_or_default();
+                let p = |k: usize, q: &str| num(peaks.get(k).and_then(|p| p.get(q)));
+                let gain = |k: usize| match peaks.get(k) {
+                    Some(_) => format!("{} {unit}", p(k, "gain")),
+                    None => "-".into(),
+                };
+                vec![
+                    x.get("response").map(cell).unwrap_or_default(),
+                    x.get("curve").map(cell).unwrap_or_default(),
+                    p(0, "frequency_hz"),
+                    gain(0),
+                    p(1, "frequency_hz"),
+                    gain(1),
+                ]
+            })
+            .collect();
+        if !rows.is_empty() {
+            let listed = num(r.get("curves_listed"));
+            let all = num(r.get("curves"));
+            t.push(ReportTable {
+                title: format!("Resonances: the two largest gain maxima of each FRF curve ({listed} of {all} curves)"),
+                header: ["response", "curve", "1st peak [Hz]", "1st gain", "2nd peak [Hz]", "2nd gain"]
+                    .map(String::from)
+                    .to_vec(),
+                rows,
+            });
+        }
+    }
+    let mut rows = vec![];
+    for (key, what) in [
+        ("lift_off", "wheel lift-off"),
+        ("bump_stop", "bump-stop contact"),
+    ] {
+        if let Some(x) = r.get(key) {
+            let pct = |k: &str| {
+                x.get(k)
+                    .and_then(Value::as_f64)
+                    .map(|v| format!("{} %", super::fmt(100.0 * v)))
+                    .unwrap_or_else(|| "-".into())
+            };
+            rows.push(vec![
+                what.to_string(),
+                pct("mean_fraction_of_time"),
+                pct("max_fraction_of_time"),
+                format!(
+                    "{} of {}",
+                    num(x.get("variants_with_any")),
+                    num(x.get("variants"))
+                ),
+            ]);
+        }
+    }
+    if !rows.is_empty() {
+        t.push(ReportTable {
+            title: "Lift-off and bump-stop shares (of the simulated time)".into(),
+            header: [
+                "event",
+                "mean over variants",
+                "worst variant",
+                "variants with any",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows,
         });
     }
     t
@@ -298,11 +395,22 @@ pub fn build(dir: &Path) -> Result<Report> {
         .filter(|(n, _)| n.ends_with(".png"))
         .map(|(n, _)| n.clone())
         .collect();
+    let sweep_text = m
+        .get("spec_text")
+        .and_then(Value::as_str)
+        .map(String::from)
+        .or_else(|| {
+            files
+                .iter()
+                .find(|(n, _)| n.ends_with(".toml"))
+                .and_then(|(n, _)| std::fs::read_to_string(dir.join(n)).ok())
+        });
     Ok(Report {
         title,
         kind,
         tables,
         figures,
+        sweep_text,
         files,
     })
 }
@@ -316,6 +424,20 @@ fn html_escape(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
+}
+
+/// A figure as a `data:` URI: its SVG twin when there is one (`name.svg` beside `name.png`),
+/// else the PNG, base64-encoded.
+fn data_uri(dir: &Path, png: &str) -> Result<String> {
+    use base64::Engine as _;
+    let b64 = base64::engine::general_purpose::STANDARD;
+    let svg = dir.join(png.trim_end_matches(".png").to_string() + ".svg");
+    if let Ok(bytes) = std::fs::read(&svg) {
+        return Ok(format!("data:image/svg+xml;base64,{}", b64.encode(bytes)));
+    }
+    let p = dir.join(png);
+    let bytes = std::fs::read(&p).map_err(|e| Error::io(&p, e))?;
+    Ok(format!("data:image/png;base64,{}", b64.encode(bytes)))
 }
 
 /// URL-encodes a file name for a relative link (spaces and the like).
@@ -390,6 +512,9 @@ pub fn markdown(r: &Report, dir: &Path) -> String {
             );
         }
     }
+    if let Some(t) = &r.sweep_text {
+        let _ = writeln!(s, "## Sweep file\n\n```toml\n{}\n```\n", t.trim_end());
+    }
     let _ = writeln!(s, "## Files\n\n| file | size |\n|---|---|");
     for (n, b) in &r.files {
         let _ = writeln!(s, "| [{}]({}) | {} |", md_escape(n), href(n), size(*b));
@@ -397,12 +522,15 @@ pub fn markdown(r: &Report, dir: &Path) -> String {
     s
 }
 
-/// The HTML page.
-pub fn html(r: &Report, dir: &Path) -> String {
+/// The page's Content-Security-Policy: nothing outside the page may load.
+pub const CSP: &str = "default-src 'none'; img-src data:; style-src 'unsafe-inline'";
+
+/// The HTML page, every figure embedded ([`data_uri`]).
+pub fn html(r: &Report, dir: &Path) -> Result<String> {
     let mut s = String::new();
     let _ = write!(
         s,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>\n\
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta http-equiv=\"Content-Security-Policy\" content=\"{CSP}\">\n<title>{}</title>\n<style>\n\
 body {{ font-family: sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }}\n\
 table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.92em; }}\n\
 th, td {{ border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: left; }}\n\
@@ -410,6 +538,7 @@ th {{ background: #eee; }}\n\
 tr:nth-child(even) td {{ background: #f8f8f8; }}\n\
 figure {{ margin: 1em 0 2em; }} img {{ max-width: 100%; border: 1px solid #ddd; }}\n\
 figcaption {{ color: #555; font-size: 0.9em; }}\n\
+pre {{ background: #f6f6f6; border: 1px solid #ddd; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }}\n\
 </style>\n</head>\n<body>\n<h1>{}</h1>\n<p>frfsweep {} of <code>{}</code>, report written by <code>frfsweep report</code>.</p>\n",
         html_escape(&r.title),
         html_escape(&r.title),
@@ -437,24 +566,27 @@ figcaption {{ color: #555; font-size: 0.9em; }}\n\
             let _ = writeln!(
                 s,
                 "<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
-                href(f),
+                data_uri(dir, f)?,
                 html_escape(f),
                 html_escape(f)
             );
         }
     }
-    s.push_str("<h2>Files</h2>\n<table>\n<tr><th>file</th><th>size</th></tr>\n");
+    if let Some(t) = &r.sweep_text {
+        let _ = writeln!(s, "<h2>Sweep file</h2>\n<pre>{}</pre>", html_escape(t));
+    }
+    // names only: the page links nothing outside itself
+    s.push_str("<h2>Files in the directory</h2>\n<table>\n<tr><th>file</th><th>size</th></tr>\n");
     for (n, b) in &r.files {
         let _ = writeln!(
             s,
-            "<tr><td><a href=\"{}\">{}</a></td><td>{}</td></tr>",
-            href(n),
+            "<tr><td><code>{}</code></td><td>{}</td></tr>",
             html_escape(n),
             size(*b)
         );
     }
     s.push_str("</table>\n</body>\n</html>\n");
-    s
+    Ok(s)
 }
 
 /// Writes `report.md` and `report.html` into `dir`.
@@ -463,7 +595,7 @@ pub fn run(dir: &Path) -> Result<ReportFiles> {
     let md = dir.join("report.md");
     let ht = dir.join("report.html");
     write_string(&md, &markdown(&r, dir))?;
-    write_string(&ht, &html(&r, dir))?;
+    write_string(&ht, &html(&r, dir)?)?;
     Ok(ReportFiles {
         markdown: md,
         html: ht,

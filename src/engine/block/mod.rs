@@ -478,6 +478,9 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
     let welch = spectral.iter().any(Option::is_some);
     let chunk = sub * if welch { CHECK_SUBS } else { CHECK_SUBS_LONG };
     let mut n = 0;
+    // variant-steps this block has reported to the progress hook
+    let mut reported = 0u64;
+    let planned: u64 = idx.iter().map(|&i| jobs[i].steps).sum();
     while n < last {
         let n1 = (n + chunk).min(last);
         let snapshot = ln.clone();
@@ -490,10 +493,16 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
         n = n1;
         ln.obs.drain_spectra(&mut spectral);
         kernel::retire(&fx, &mut ln, n);
+        let now: u64 = idx.iter().map(|&i| jobs[i].steps.min(n)).sum();
+        super::progress::stepped(now - reported);
+        reported = now;
         if !ln.alive.iter().any(|&a| a) {
             break;
         }
     }
+    // diverged lanes end early: their planned steps count as done
+    super::progress::stepped(planned - reported);
+    super::progress::finished(idx.len() as u64);
     spectral
         .into_iter()
         .enumerate()
