@@ -206,7 +206,7 @@ pub fn simulate_many(files: &[SweepFile]) -> Result<Vec<SweepResults>> {
         .par_iter()
         .zip(plans)
         .map(|(f, p)| {
-            let engine = crate::select::cpu(f.spec.integration.precision);
+            let engine = crate::select::cpu(f.spec.integration.precision)?;
             run::simulate_planned(engine.as_ref(), f, &opts, p)
         })
         .collect()
