@@ -122,6 +122,22 @@ enum Command {
         #[arg(long, default_value_t = 500)]
         points: usize,
     },
+    /// Write a copy of a sweep file whose excitation reaches a worst relative FRF error over a
+    /// band on the file's car linearised about static equilibrium, as cheaply as it can (a
+    /// random-phase multisine); prints the simulated duration and the predicted error.
+    DesignExcitation {
+        /// The sweep file.
+        file: PathBuf,
+        /// Worst relative FRF error wanted (e.g. 0.001 for 0.1 %).
+        #[arg(long)]
+        target: f64,
+        /// Band LO,HI (Hz).
+        #[arg(long, value_delimiter = ',', num_args = 2)]
+        band: Vec<f64>,
+        /// The new sweep file.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Estimate H1, H2 and coherence from measured time histories (CSV with a header, or .npy
     /// with columns named 0, 1, ...).
     ///
@@ -477,6 +493,34 @@ fn real_main() -> Result<()> {
                 r.natural_frequencies_hz[1],
                 r.damping_ratios[1],
                 r.out_dir.display()
+            );
+        }
+        Command::DesignExcitation {
+            file,
+            target,
+            band,
+            out,
+        } => {
+            let d = frfsweep::commands::design_excitation::run(
+                &frfsweep::commands::design_excitation::DesignOptions {
+                    input: file,
+                    target,
+                    band: (band[0], band[1]),
+                    out: out.clone(),
+                },
+            )?;
+            for n in &d.notes {
+                eprintln!("note: {n}");
+            }
+            println!(
+                "multisine at {} Hz: {} transient + {} measured period(s) x {} realization(s) = {} s simulated                  per realization; predicted worst relative FRF error {:.2e}; wrote {}",
+                d.resolution,
+                d.transient_periods,
+                d.periods,
+                d.realizations,
+                d.duration,
+                d.predicted_error,
+                out.display()
             );
         }
         Command::Estimate {

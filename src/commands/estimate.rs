@@ -16,6 +16,7 @@ use crate::error::{Error, Result};
 use crate::io;
 use crate::output::{npy, write_csv, write_string};
 use crate::plot::{self, BodePlot, LinePlot, Output, Series, XySeries};
+use crate::spectral::random_error;
 use crate::spectral::{cross_spectra, CrossSpectra, Frf, OptionError, WelchOptions, WelchRequest};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -48,6 +49,10 @@ pub struct Estimate {
     pub frfs: Vec<Frf>,
     /// The resolved Welch options.
     pub options: WelchOptions,
+    /// Per output column, the normalized random error of `|H1|` per bin (1): Bendat and
+    /// Piersol's `sqrt(1 - γ²) / (|γ| sqrt(2 n_d))` with Welch's equivalent number of averages
+    /// ([`crate::spectral::random_error`]).
+    pub h1_random_error: Vec<Vec<f64>>,
     /// Things the user should know (a figure skipped and why).
     pub notes: Vec<String>,
     /// The files written, manifest last.
@@ -147,9 +152,15 @@ fn is_estimate_file(name: &str) -> bool {
             | "coherence.png"
             | "coherence.svg"
     ) || (name.ends_with(".npy")
-        && ["h1_gain_", "h1_phase_", "h2_gain_", "coherence_"]
-            .iter()
-            .any(|p| name.starts_with(p)))
+        && [
+            "h1_gain_",
+            "h1_phase_",
+            "h2_gain_",
+            "coherence_",
+            "h1_random_error_",
+        ]
+        .iter()
+        .any(|p| name.starts_with(p)))
 }
 
 /// Makes `dir` an empty directory to write into: creates it, accepts it empty, clears a
@@ -268,15 +279,23 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
     let mut header = vec!["frequency".to_string()];
     let mut cols = vec![f.clone()];
     let (mut bode_points, mut coh_points) = (0, 0);
+    let mut h1_random_error = Vec::new();
     for ((name, stem), frf) in o.output_columns.iter().zip(&stems).zip(&frfs) {
         let g1 = frf.gain();
         let p1 = frf.phase();
         let g2: Vec<f64> = frf.h2.iter().map(|h| h.norm()).collect();
+        let n_d = random_error::effective_averages(&opts, spectra.n_segments);
+        let eps: Vec<f64> = frf
+            .coherence
+            .iter()
+            .map(|&c| random_error::h1_random_error(c, n_d))
+            .collect();
         for (q, v, unit) in [
             ("h1_gain", &g1, "output unit / input unit"),
             ("h1_phase", &p1, "rad"),
             ("h2_gain", &g2, "output unit / input unit"),
             ("coherence", &frf.coherence, "1"),
+            ("h1_random_error", &eps, "1"),
         ] {
             let file = format!("{q}_{stem}.npy");
             arrays.push(json!({"file": file, "unit": unit, "column": name}));
@@ -289,6 +308,7 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
         let keep: Vec<usize> = (0..f.len()).filter(|&i| f[i] > 0.0).collect();
         let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<_>>();
         bode.push(Series::new(format!("H1 {name}"), pick(&f), pick(&g1)).phase(pick(&p1)));
+        h1_random_error.push(eps);
         coh.push(XySeries::new(name.clone(), pick(&f), pick(&frf.coherence)));
     }
 
@@ -382,6 +402,7 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
     Ok(Estimate {
         frfs,
         options: opts,
+        h1_random_error,
         notes,
         files,
     })

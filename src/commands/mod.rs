@@ -3,6 +3,7 @@
 
 pub mod analytic;
 pub mod compare;
+pub mod design_excitation;
 pub mod estimate;
 pub mod merge;
 

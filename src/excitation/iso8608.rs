@@ -8,6 +8,7 @@
 //! `sqrt(2 G_d(n̄_i) Δn_i)` and seeded random phases (ChaCha8, so a seed gives the same road on
 //! every machine); at speed `V` (m/s) the temporal frequency is `f = n V`.
 
+use super::HarmonicSum;
 use crate::model::Road;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -69,10 +70,7 @@ impl RoadClass {
 pub struct RandomRoad {
     /// Vehicle speed (m/s).
     pub speed: f64,
-    amplitudes: Vec<f64>,
-    /// Angular temporal frequencies (rad/s).
-    omegas: Vec<f64>,
-    phases: Vec<f64>,
+    sum: HarmonicSum,
 }
 
 impl RandomRoad {
@@ -104,82 +102,45 @@ impl RandomRoad {
         }
         Self {
             speed,
-            amplitudes,
-            omegas,
-            phases,
+            sum: HarmonicSum::new(amplitudes, omegas, phases),
         }
     }
 
     /// Displacement (m) and velocity (m/s) at `t` (s).
     #[inline]
     pub fn eval(&self, t: f64) -> Road<f64> {
-        let mut r = Road { z: 0.0, v: 0.0 };
-        for i in 0..self.amplitudes.len() {
-            let cycles = self.omegas[i] * t / TAU;
-            let (s, c) = (TAU * (cycles - cycles.floor()) + self.phases[i]).sin_cos();
-            r.z += self.amplitudes[i] * s;
-            r.v += self.amplitudes[i] * self.omegas[i] * c;
-        }
-        r
+        self.sum.eval(t)
     }
 
-    /// Tabulates the road at `n · spacing` for `n = 0..count` (s). Each harmonic's phasor is
-    /// advanced by an exact rotation and re-anchored with a direct `sin_cos` every 256 samples,
-    /// so the table equals [`RandomRoad::eval`] to about 1e-14 of the amplitude.
+    /// Tabulates the road at `n · spacing` for `n = 0..count` (s) ([`HarmonicSum::tabulate`]).
     pub fn tabulate(&self, spacing: f64, count: usize) -> super::SampledRoad {
-        use rayon::prelude::*;
-        const BLOCK: usize = 256;
-        let mut z = vec![0.0; count];
-        let mut v = vec![0.0; count];
-        z.par_chunks_mut(BLOCK)
-            .zip(v.par_chunks_mut(BLOCK))
-            .enumerate()
-            .for_each(|(b, (zc, vc))| {
-                let n0 = b * BLOCK;
-                for i in 0..self.amplitudes.len() {
-                    let (a, w) = (self.amplitudes[i], self.omegas[i]);
-                    let t0 = n0 as f64 * spacing;
-                    let cycles = w * t0 / TAU;
-                    let (mut s, mut c) =
-                        (TAU * (cycles - cycles.floor()) + self.phases[i]).sin_cos();
-                    let (ds, dc) = (w * spacing).sin_cos();
-                    for k in 0..zc.len() {
-                        zc[k] += a * s;
-                        vc[k] += a * w * c;
-                        let s2 = s * dc + c * ds;
-                        c = c * dc - s * ds;
-                        s = s2;
-                    }
-                }
-            });
-        super::SampledRoad {
-            spacing,
-            z,
-            v,
-            max_frequency: self.max_frequency(),
-            max_amplitude: self.max_amplitude(),
-        }
+        self.sum.tabulate(spacing, count)
+    }
+
+    /// The road as a sum of sines.
+    pub fn harmonics(&self) -> &HarmonicSum {
+        &self.sum
     }
 
     /// The harmonics: amplitudes `A_i` (m), angular frequencies `ω_i` (rad/s) and phases
     /// `φ_i` (rad) of `z = Σ A_i sin(ω_i t + φ_i)` (for engines that synthesise the road themselves).
     pub fn components(&self) -> (&[f64], &[f64], &[f64]) {
-        (&self.amplitudes, &self.omegas, &self.phases)
+        self.sum.components()
     }
 
     /// Variance of the displacement (m²): `Σ A_i² / 2`.
     pub fn variance(&self) -> f64 {
-        self.amplitudes.iter().map(|a| 0.5 * a * a).sum()
+        self.sum.variance()
     }
 
     /// Highest temporal frequency (Hz).
     pub fn max_frequency(&self) -> f64 {
-        self.omegas.iter().fold(0.0, |a, &w| a.max(w / TAU))
+        self.sum.max_frequency()
     }
 
     /// Sum of the harmonic amplitudes (m).
     pub fn max_amplitude(&self) -> f64 {
-        self.amplitudes.iter().sum()
+        self.sum.max_amplitude()
     }
 }
 

@@ -1,15 +1,19 @@
 //! Road inputs: sine, (composite) chirps with the paper's and the EUSAMA presets, and ISO 8608
-//! random roads. Each gives road displacement and velocity analytically (the tire damper needs
+//! random roads and random-phase multisines. Each gives road displacement and velocity analytically (the tire damper needs
 //! velocity), in f64 with phases computed from elapsed time directly, so nothing drifts over a
 //! 600 s run.
 
 pub mod chirp;
+pub mod harmonic_sum;
 pub mod iso8608;
+pub mod multisine;
 pub mod sampled;
 pub mod sine;
 
 pub use chirp::{ChirpSegment, CompositeChirp};
+pub use harmonic_sum::HarmonicSum;
 pub use iso8608::{RandomRoad, RoadClass};
+pub use multisine::{LineGrid, Multisine, Profile};
 pub use sampled::SampledRoad;
 pub use sine::Sine;
 
@@ -26,6 +30,8 @@ pub enum Excitation {
     Chirp(CompositeChirp),
     /// A random road profile after ISO 8608 driven at constant speed.
     Random(RandomRoad),
+    /// A random-phase multisine (one realization).
+    Multisine(Multisine),
     /// Any input tabulated on the half-step grid (shared between variants).
     Sampled(Arc<SampledRoad>),
 }
@@ -38,6 +44,7 @@ impl Excitation {
             Excitation::Sine(s) => s.eval(t),
             Excitation::Chirp(c) => c.eval(t),
             Excitation::Random(r) => r.eval(t),
+            Excitation::Multisine(m) => m.harmonics().eval(t),
             Excitation::Sampled(s) => s.eval(t),
         }
     }
@@ -48,6 +55,7 @@ impl Excitation {
             Excitation::Sine(s) => s.frequency,
             Excitation::Chirp(c) => c.max_frequency(),
             Excitation::Random(r) => r.max_frequency(),
+            Excitation::Multisine(m) => m.harmonics().max_frequency(),
             Excitation::Sampled(s) => s.max_frequency,
         }
     }
@@ -59,7 +67,18 @@ impl Excitation {
             Excitation::Sine(s) => s.amplitude,
             Excitation::Chirp(c) => c.max_amplitude(),
             Excitation::Random(r) => r.max_amplitude(),
+            Excitation::Multisine(m) => m.harmonics().max_amplitude(),
             Excitation::Sampled(s) => s.max_amplitude,
+        }
+    }
+
+    /// The road as a sum of sines, for the roads that are one (ISO 8608, multisine): every
+    /// engine synthesises these itself.
+    pub fn harmonic_sum(&self) -> Option<&HarmonicSum> {
+        match self {
+            Excitation::Random(r) => Some(r.harmonics()),
+            Excitation::Multisine(m) => Some(m.harmonics()),
+            _ => None,
         }
     }
 }

@@ -524,8 +524,9 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
                 "a tabulated road (give the GPU the ISO 8608 harmonics, not a table)",
             ))
         }
-        Excitation::Random(r) => {
-            let (amps, omegas, phases) = r.components();
+        Excitation::Random(_) | Excitation::Multisine(_) => {
+            let sum = job.excitation.harmonic_sum().expect("a harmonic road");
+            let (amps, omegas, phases) = sum.components();
             let key: Vec<u64> = amps
                 .iter()
                 .chain(omegas)

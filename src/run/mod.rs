@@ -1,6 +1,7 @@
 //! Running a sweep file: expand the variants, integrate them in batches, reduce each to its
 //! metrics as it finishes, write the run directory.
 
+pub mod bla;
 pub mod figures;
 pub mod progress;
 pub mod results;
@@ -110,7 +111,7 @@ pub fn plans(file: &SweepFile) -> Result<Vec<Plan>> {
         .collect()
 }
 
-/// Replaces random-road inputs by tables on the half-step grid, one table per distinct road
+/// Replaces harmonic-sum roads (ISO 8608, multisine) by tables on the half-step grid, one table per distinct road
 /// shared by every variant that drives it (a 300-harmonic road costs 600 `sin_cos` per step
 /// evaluated directly).
 pub fn tabulate_roads(plans: &mut [Plan], roads: &mut RoadCache) {
@@ -118,7 +119,7 @@ pub fn tabulate_roads(plans: &mut [Plan], roads: &mut RoadCache) {
     use std::sync::Arc;
     let cache = &mut roads.roads;
     for p in plans.iter_mut() {
-        if let Excitation::Random(r) = &p.excitation {
+        if let Some(r) = p.excitation.harmonic_sum() {
             let found = cache
                 .iter()
                 .find(|(c, dt, n, _)| c == r && *dt == p.dt && *n == p.steps)
@@ -183,12 +184,10 @@ pub fn request_stop() {
 pub fn layout(file: &SweepFile) -> Result<(store::Layout, Vec<f64>)> {
     let p = file.plan(0)?;
     let freqs: Vec<f64> = match &p.spectral {
-        Some(s) => s
-            .options
-            .frequencies()
-            .into_iter()
-            .filter(|&f| f >= s.band.0 && f <= s.band.1)
-            .collect(),
+        Some(s) => {
+            let all = s.options.frequencies();
+            s.keep(&all).into_iter().map(|i| all[i]).collect()
+        }
         None => vec![],
     };
     Ok((
@@ -487,7 +486,7 @@ fn all_diverged(file: &SweepFile, res: &SweepResults) -> Error {
 #[derive(Default)]
 pub struct RoadCache {
     roads: Vec<(
-        crate::excitation::RandomRoad,
+        crate::excitation::HarmonicSum,
         f64,
         u64,
         std::sync::Arc<crate::excitation::SampledRoad>,
@@ -511,11 +510,11 @@ pub fn run_batch(
         tabulate_roads(&mut plans, roads);
     }
     let responses = plans[0].responses.clone();
-    let band = plans[0]
+    let keep = plans[0]
         .spectral
         .as_ref()
-        .map(|s| s.band)
-        .unwrap_or((0.0, 0.0));
+        .map(|s| s.keep(&s.options.frequencies()))
+        .unwrap_or_default();
     let jobs: Vec<Job> = plans
         .iter()
         .zip(range)
@@ -524,7 +523,7 @@ pub fn run_batch(
     Ok(engine
         .run(&jobs)?
         .into_par_iter()
-        .map(|r| VariantMetrics::from_result(r, &responses, band))
+        .map(|r| VariantMetrics::from_result(r, &responses, &keep))
         .collect())
 }
 

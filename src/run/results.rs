@@ -49,11 +49,8 @@ pub struct SpectralFrf {
 }
 
 impl SpectralFrf {
-    /// Reduces cross-spectra to the band `[lo, hi]` (Hz).
-    pub fn from_spectra(cs: &crate::spectral::CrossSpectra, band: (f64, f64)) -> Option<Self> {
-        let keep: Vec<usize> = (0..cs.freqs.len())
-            .filter(|&i| cs.freqs[i] >= band.0 && cs.freqs[i] <= band.1)
-            .collect();
+    /// Reduces cross-spectra to the bins `keep` ([`crate::sweep::build::SpectralPlan::keep`]).
+    pub fn from_spectra(cs: &crate::spectral::CrossSpectra, keep: &[usize]) -> Option<Self> {
         let pick = |v: Vec<Complex64>| keep.iter().map(|&i| v[i]).collect::<Vec<_>>();
         let mut h1 = Vec::new();
         let mut h2 = Vec::new();
@@ -76,13 +73,13 @@ impl SpectralFrf {
 
 impl VariantMetrics {
     /// Reduces an engine result to the reported responses.
-    pub fn from_result(r: VariantResult, responses: &[Response], band: (f64, f64)) -> Self {
+    pub fn from_result(r: VariantResult, responses: &[Response], keep: &[usize]) -> Self {
         let obs = r.observers;
         let spectra = match (obs.spectral, r.outcome.diverged_at) {
             (Some(w), None) => w
                 .finish()
                 .ok()
-                .and_then(|cs| SpectralFrf::from_spectra(&cs, band)),
+                .and_then(|cs| SpectralFrf::from_spectra(&cs, keep)),
             _ => None,
         };
         let fits = obs.harmonic.as_ref().and_then(|h| h.solve());

@@ -40,7 +40,8 @@ pub struct ComparisonRow {
 pub struct Validation {
     /// Band compared (Hz).
     pub band: (f64, f64),
-    /// `"stepped-sine first harmonic"` or `"Welch H1"`.
+    /// `"stepped-sine first harmonic"`, `"Welch H1"` or `"multisine lines"` (H1 at the excited
+    /// lines, one rectangular window per period).
     pub method: &'static str,
     /// Worst errors per response.
     pub agreement: Vec<ResponseAgreement>,
@@ -81,7 +82,10 @@ pub fn against_analytic(
         // frequency, then per response (estimated gain, phase, coherence)
         let mut points: Vec<(f64, Vec<Estimate>)> = Vec::new();
         if let Some(s) = &v.spectra {
-            method = "Welch H1";
+            method = match p.excitation {
+                crate::excitation::Excitation::Multisine(_) => "multisine lines",
+                _ => "Welch H1",
+            };
             for j in 0..s.freqs.len() {
                 let vals = resp
                     .iter()

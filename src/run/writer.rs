@@ -3,7 +3,9 @@
 
 use super::SweepResults;
 use crate::error::{Error, Result};
+use crate::observe::harmonic::Complex64;
 use crate::output::{npy, write_csv, write_string};
+use crate::spectral::random_error;
 use crate::sweep::SweepFile;
 use serde_json::json;
 use std::path::Path;
@@ -260,6 +262,43 @@ pub fn write(
             edges.clone(),
         )?;
     }
+    // The best linear approximation of a multisine run: [grid without realizations..., line].
+    if let Some(b) = super::bla::of_run(file, res) {
+        let mut bshape = b.shape.clone();
+        if bshape.is_empty() {
+            bshape.push(1);
+        }
+        bshape.push(b.frequency.len());
+        put(
+            "bla_frequency.npy".into(),
+            &[b.frequency.len()],
+            b.frequency.clone(),
+        )?;
+        for (r, x) in res.responses.iter().zip(&b.responses) {
+            let flat = |f: &dyn Fn(&Complex64) -> f64| x.bla.iter().flatten().map(f).collect();
+            put(
+                format!("bla_gain_{}.npy", r.name()),
+                &bshape,
+                flat(&|h| h.norm()),
+            )?;
+            put(
+                format!("bla_phase_{}.npy", r.name()),
+                &bshape,
+                flat(&|h| h.arg()),
+            )?;
+            for (name, v) in [
+                ("distortion", &x.distortion),
+                ("noise", &x.noise),
+                ("bla_std", &x.std),
+            ] {
+                put(
+                    format!("{name}_{}.npy", r.name()),
+                    &bshape,
+                    v.iter().flatten().copied().collect(),
+                )?;
+            }
+        }
+    }
     // Welch FRFs: [grid..., frequency] arrays and a long table.
     if let Some(first) = res.variants.iter().find_map(|v| v.spectra.as_ref()) {
         let nf = first.freqs.len();
@@ -294,6 +333,20 @@ pub fn write(
                 &sshape,
                 gather(&|s| s.coherence[k].clone()),
             )?;
+            // Bendat and Piersol's normalized random error of |H1|, overlap-corrected
+            if let Some(sp) = res.plans.first().and_then(|p| p.spectral.as_ref()) {
+                put(
+                    format!("h1_random_error_{}.npy", r.name()),
+                    &sshape,
+                    gather(&|s| {
+                        let n_d = random_error::effective_averages(&sp.options, s.segments);
+                        s.coherence[k]
+                            .iter()
+                            .map(|&c| random_error::h1_random_error(c, n_d))
+                            .collect()
+                    }),
+                )?;
+            }
         }
         if csv_on {
             let mut header: Vec<String> = vec!["variant".into()];

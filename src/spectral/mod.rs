@@ -36,6 +36,7 @@
 pub mod detrend;
 pub mod error;
 pub mod frf;
+pub mod random_error;
 pub mod request;
 pub mod streaming;
 pub mod welch;

@@ -19,7 +19,6 @@
 
 use super::{Plan, SweepFile};
 use crate::error::{Error, Result};
-use crate::excitation::Excitation;
 use rayon::prelude::*;
 
 /// Most values one axis may hold (8 MB of f64: the values are materialised; a grid of 10^9
@@ -349,12 +348,9 @@ fn memory(
     let mul = |a: u128, b: u128| a.saturating_mul(b);
     let r = p0.responses.len() as u128;
     // the excitation's own heap (a random road's harmonics; chirp segments are few)
-    let road_heap = match &p0.excitation {
-        Excitation::Random(_) => mul(
-            file.spec.excitation.road_harmonics.unwrap_or(300) as u128,
-            24,
-        ),
-        _ => 0,
+    let road_heap = match p0.excitation.harmonic_sum() {
+        Some(h) => mul(h.len() as u128, 24),
+        None => 0,
     };
     let per_plan = std::mem::size_of::<Plan>() as u128 + 1024 + road_heap;
     let harmonic = p0.harmonic.map(|(_, k)| {
@@ -395,7 +391,7 @@ fn memory(
         )
     };
     // tabulated random roads: z and v on the half-step grid, cached for every distinct road
-    let roads: u128 = if matches!(p0.excitation, Excitation::Random(_)) {
+    let roads: u128 = if p0.excitation.harmonic_sum().is_some() {
         let distinct: u128 = {
             let mut dims: Vec<usize> = file
                 .axes

@@ -6,7 +6,10 @@ use super::spec::*;
 use super::{budget, Source};
 use crate::engine::{Job, Precision};
 use crate::error::{Error, Result};
-use crate::excitation::{ChirpSegment, CompositeChirp, Excitation, RandomRoad, RoadClass, Sine};
+use crate::excitation::{
+    ChirpSegment, CompositeChirp, Excitation, LineGrid, Multisine, Profile, RandomRoad, RoadClass,
+    Sine,
+};
 use crate::model::damper::signed_table;
 use crate::model::table::check_points;
 use crate::model::{
@@ -54,6 +57,70 @@ pub struct SpectralPlan {
     pub options: WelchOptions,
     /// Reported band `[lo, hi]` (Hz).
     pub band: (f64, f64),
+    /// The Welch bins reported instead of the whole band: a multisine's excited lines.
+    pub lines: Option<Vec<usize>>,
+}
+
+impl SpectralPlan {
+    /// Indices of the reported bins among `freqs` (Hz, the Welch bins).
+    pub fn keep(&self, freqs: &[f64]) -> Vec<usize> {
+        match &self.lines {
+            Some(l) => l.iter().copied().filter(|&i| i < freqs.len()).collect(),
+            None => (0..freqs.len())
+                .filter(|&i| freqs[i] >= self.band.0 && freqs[i] <= self.band.1)
+                .collect(),
+        }
+    }
+}
+
+/// A multisine's analysis: one rectangular-window Welch segment per period, no overlap, no
+/// detrending, so the DFT of every measured period lands on the excited lines without
+/// leakage; H1 averaged over the periods is the realization's FRF at its lines, and the
+/// coherence gives the noise between periods. The period must be a whole number of output
+/// samples and of time steps.
+fn multisine_spectral(
+    m: &Multisine,
+    spec: &SweepSpec,
+    dt: f64,
+    fs: f64,
+    c: &Checker,
+) -> Result<SpectralPlan> {
+    if spec.spectral.is_some() {
+        return Err(c.err(
+            "spectral",
+            "a multisine sets its own analysis (one rectangular window per period at its lines): remove [spectral]",
+        ));
+    }
+    let period = m.period();
+    for (what, rate) in [("output sample", fs), ("time step", 1.0 / dt)] {
+        let n = period * rate;
+        if (n - n.round()).abs() > 1e-9 * n.max(1.0) {
+            return Err(c.err(
+                "excitation.resolution",
+                format!(
+                    "the period 1/{} Hz = {period} s is {n} {what}s, not a whole number: choose a resolution that divides {rate} Hz",
+                    m.resolution
+                ),
+            ));
+        }
+    }
+    let nperseg = (period * fs).round() as usize;
+    let o = WelchOptions::scipy(fs, nperseg)
+        .with_window(
+            crate::spectral::WindowKind::Boxcar,
+            crate::spectral::Symmetry::Periodic,
+        )
+        .with_noverlap(0)
+        .with_detrend(crate::spectral::Detrend::None);
+    o.validate_params()
+        .map_err(|e| c.err("excitation.resolution", e.to_string()))?;
+    let lines = m.lines.iter().map(|&k| k as usize).collect();
+    let f = m.frequencies();
+    Ok(SpectralPlan {
+        options: o,
+        band: (f[0], f[f.len() - 1]),
+        lines: Some(lines),
+    })
 }
 
 impl Plan {
@@ -281,15 +348,19 @@ pub fn plan(spec: &SweepSpec, src: &Source, cars: &CarCache) -> Result<Plan> {
     }
     let measured =
         ((steps / decimation as u64) as f64 - measure_start * output_rate).max(0.0) as usize + 1;
-    let spectral = match &spec.spectral {
-        Some(s) => Some(spectral(
-            s,
-            output_rate,
-            measured,
-            excitation.max_frequency(),
-            &c,
-        )?),
-        None => None,
+    let spectral = if let Excitation::Multisine(m) = &excitation {
+        Some(multisine_spectral(m, spec, dt, output_rate, &c)?)
+    } else {
+        match &spec.spectral {
+            Some(s) => Some(spectral(
+                s,
+                output_rate,
+                measured,
+                excitation.max_frequency(),
+                &c,
+            )?),
+            None => None,
+        }
     };
     Ok(Plan {
         car,
@@ -326,7 +397,11 @@ fn spectral(
         }
         None => (0.0, f_max),
     };
-    Ok(SpectralPlan { options: o, band })
+    Ok(SpectralPlan {
+        options: o,
+        band,
+        lines: None,
+    })
 }
 
 fn spring(s: &SpringSpec, c: &Checker) -> Result<Spring<f64>> {
@@ -661,6 +736,7 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
         ExcitationKind::PaperChirp => "paper-chirp",
         ExcitationKind::Eusama => "eusama",
         ExcitationKind::Iso8608 => "iso8608",
+        ExcitationKind::Multisine => "multisine",
     };
     let k = kind(e.kind);
     unused_keys(
@@ -670,7 +746,13 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
             (
                 "amplitude",
                 e.amplitude.is_some(),
-                &["stepped-sine", "chirp", "paper-chirp", "eusama"],
+                &[
+                    "stepped-sine",
+                    "chirp",
+                    "paper-chirp",
+                    "eusama",
+                    "multisine",
+                ],
             ),
             ("frequency", e.frequency.is_some(), &["stepped-sine"]),
             (
@@ -704,7 +786,19 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
             ("run_down", e.run_down.is_some(), &["eusama"]),
             ("class", e.class.is_some(), &["iso8608"]),
             ("speed", e.speed.is_some(), &["iso8608"]),
-            ("seed", e.seed.is_some(), &["iso8608"]),
+            ("seed", e.seed.is_some(), &["iso8608", "multisine"]),
+            ("band", e.band.is_some(), &["multisine"]),
+            ("resolution", e.resolution.is_some(), &["multisine"]),
+            ("periods", e.periods.is_some(), &["multisine"]),
+            (
+                "transient_periods",
+                e.transient_periods.is_some(),
+                &["multisine"],
+            ),
+            ("realizations", e.realizations.is_some(), &["multisine"]),
+            ("realization", e.realization.is_some(), &["multisine"]),
+            ("profile", e.profile.is_some(), &["multisine"]),
+            ("lines", e.lines.is_some(), &["multisine"]),
             ("road_harmonics", e.road_harmonics.is_some(), &["iso8608"]),
             (
                 "min_spatial_frequency",
@@ -914,8 +1008,131 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
             let road = RandomRoad::new(class, speed, n_min, n_max, harmonics, e.seed.unwrap_or(1));
             (Excitation::Random(road), d, measure_start, None)
         }
+        ExcitationKind::Multisine => {
+            let rms = amplitude(None)?;
+            let [lo, hi] = c.required("excitation.band", e.band, k)?;
+            c.non_negative("excitation.band", lo)?;
+            if !(hi > lo && hi.is_finite()) {
+                return Err(c.err(
+                    "excitation.band",
+                    format!("needs 0 <= lo < hi in Hz (got [{lo}, {hi}])"),
+                ));
+            }
+            let df = c.positive(
+                "excitation.resolution",
+                c.required("excitation.resolution", e.resolution, k)?,
+            )?;
+            let periods = e.periods.unwrap_or(2);
+            if periods == 0 {
+                return Err(c.err("excitation.periods", "must be at least 1"));
+            }
+            let transient = e.transient_periods.unwrap_or(1);
+            let realizations = e.realizations.unwrap_or(1).max(1) as u64;
+            let realization = e.realization.unwrap_or(0);
+            if realization >= realizations {
+                return Err(c.err(
+                    "excitation.realization",
+                    format!("{realization} is not below realizations = {realizations}"),
+                ));
+            }
+            let profile = match e.profile.as_deref() {
+                None => Profile::Flat,
+                Some(n) => Profile::from_name(n).ok_or_else(|| {
+                    c.err(
+                        "excitation.profile",
+                        format!("unknown profile \"{n}\" (flat, road)"),
+                    )
+                })?,
+            };
+            let grid = match e.lines.as_deref() {
+                None => LineGrid::All,
+                Some(n) => LineGrid::from_name(n).ok_or_else(|| {
+                    c.err(
+                        "excitation.lines",
+                        format!("unknown line grid \"{n}\" (all, odd, even, random-odd)"),
+                    )
+                })?,
+            };
+            let m = Multisine::new(
+                rms,
+                (lo, hi),
+                df,
+                grid,
+                profile,
+                e.seed.unwrap_or(1),
+                realization,
+            );
+            if m.lines.is_empty() {
+                return Err(c.err(
+                    "excitation.band",
+                    format!("holds no line of the grid at {df} Hz resolution"),
+                ));
+            }
+            if m.lines.len() > budget::MAX_ROAD_HARMONICS {
+                return Err(c.err(
+                    "excitation.resolution",
+                    format!(
+                        "{} lines are beyond the limit of {} sines in a road",
+                        m.lines.len(),
+                        budget::MAX_ROAD_HARMONICS
+                    ),
+                ));
+            }
+            let period = m.period();
+            let total = (transient + periods) as f64 * period;
+            (
+                Excitation::Multisine(m),
+                total,
+                transient as f64 * period,
+                None,
+            )
+        }
     })
 }
+
+/// The implicit realization axis of a multisine of `realizations > 1`: appended to the file's
+/// axes as `excitation.realization = 0..R-1` (unless the file sweeps it itself), so each
+/// random-phase draw is a variant and the best linear approximation averages over that axis.
+pub fn add_realization_axis(spec: &mut SweepSpec, src: &Source) -> Result<()> {
+    let e = &spec.excitation;
+    if e.kind != ExcitationKind::Multisine {
+        return Ok(());
+    }
+    let r = e.realizations.unwrap_or(1);
+    if r == 0 {
+        return Err(src.invalid("excitation.realizations", "must be at least 1"));
+    }
+    if r > budget::MAX_AXIS_VALUES as usize {
+        return Err(src.invalid(
+            "excitation.realizations",
+            format!("{r} are beyond the limit of {}", budget::MAX_AXIS_VALUES),
+        ));
+    }
+    if e.realization.is_some() {
+        return Err(src.invalid(
+            "excitation.realization",
+            "is set by the implicit realization axis: give realizations instead",
+        ));
+    }
+    if r > 1
+        && !spec
+            .axis
+            .iter()
+            .any(|a| a.parameter == "excitation.realization")
+    {
+        spec.axis.push(super::spec::AxisSpec {
+            parameter: REALIZATION_AXIS.into(),
+            range: None,
+            log_range: None,
+            values: Some((0..r).map(|i| i as f64).collect()),
+            samples: None,
+        });
+    }
+    Ok(())
+}
+
+/// The parameter of the implicit realization axis of a multisine.
+pub const REALIZATION_AXIS: &str = "excitation.realization";
 
 /// Welch options from a `[spectral]` table (or the `estimate` command's flags) for a signal of
 /// `samples` samples at `fs` (Hz). An error names the key (`resolution`, `window`, ...) and why.

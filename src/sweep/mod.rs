@@ -85,6 +85,8 @@ impl SweepFile {
         let table: toml::Table = toml::from_str(text).map_err(syntax)?;
         let spec: SweepSpec = toml::from_str(text).map_err(syntax)?;
         tables::check(&table, &spec, &source)?;
+        let mut spec = spec;
+        build::add_realization_axis(&mut spec, &source)?;
         let axes = axis::resolve(&spec.axis, &source)?;
         let variants = budget::checked_variants(&axes, &source)?;
         build::check_file(&spec, &source, variants)?;
@@ -362,8 +364,12 @@ impl SweepFile {
 }
 
 /// Keys whose values are whole numbers in the format.
-pub const INTEGER_KEYS: [&str; 6] = [
+pub const INTEGER_KEYS: [&str; 10] = [
     "harmonics",
+    "periods",
+    "transient_periods",
+    "realizations",
+    "realization",
     "seed",
     "road_harmonics",
     "bins",

@@ -341,9 +341,10 @@ fn yes() -> bool {
 #[serde(deny_unknown_fields)]
 pub struct ExcitationSpec {
     /// `"stepped-sine"` (alias `"sine"`), `"chirp"`, `"composite-chirp"`, `"paper-chirp"`,
-    /// `"eusama"` or `"iso8608"`.
+    /// `"eusama"`, `"iso8608"` or `"multisine"`.
     pub kind: ExcitationKind,
-    /// Amplitude (m): sine, chirp, paper-chirp (each part), eusama (default 0.003).
+    /// Amplitude (m): sine, chirp, paper-chirp (each part), eusama (default 0.003); for the
+    /// multisine the RMS road displacement.
     #[serde(default)]
     pub amplitude: Option<f64>,
     /// Frequency (Hz), for the sine.
@@ -397,7 +398,7 @@ pub struct ExcitationSpec {
     /// Vehicle speed (m/s), iso8608.
     #[serde(default)]
     pub speed: Option<f64>,
-    /// Random seed, iso8608, default 1.
+    /// Random seed, iso8608 and multisine, default 1.
     #[serde(default)]
     pub seed: Option<u64>,
     /// Number of harmonics synthesising the road, iso8608, default 300.
@@ -412,6 +413,32 @@ pub struct ExcitationSpec {
     /// Time from which observers measure (s) for non-sine inputs, default 0.
     #[serde(default)]
     pub measure_start: Option<f64>,
+    /// Excited band `[lo, hi]` (Hz), multisine.
+    #[serde(default)]
+    pub band: Option<[f64; 2]>,
+    /// Line spacing (Hz), multisine: the period is `1/resolution` s and must be a whole
+    /// number of output samples and of time steps.
+    #[serde(default)]
+    pub resolution: Option<f64>,
+    /// Measured periods per realization, multisine, default 2.
+    #[serde(default)]
+    pub periods: Option<usize>,
+    /// Periods discarded before measuring (the transient), multisine, default 1.
+    #[serde(default)]
+    pub transient_periods: Option<usize>,
+    /// Independent random-phase draws, multisine, default 1: each is a variant of an implicit
+    /// last axis `excitation.realization`, which the best linear approximation averages over.
+    #[serde(default)]
+    pub realizations: Option<usize>,
+    /// Which draw this variant runs (0-based), multisine: set by the implicit realization axis.
+    #[serde(default)]
+    pub realization: Option<u64>,
+    /// Amplitude profile, multisine: `"flat"` (default) or `"road"` (`A_k ∝ 1/f_k`).
+    #[serde(default)]
+    pub profile: Option<String>,
+    /// Excited lines, multisine: `"all"` (default), `"odd"`, `"even"` or `"random-odd"`.
+    #[serde(default)]
+    pub lines: Option<String>,
 }
 
 /// Excitation kind.
@@ -431,6 +458,8 @@ pub enum ExcitationKind {
     Eusama,
     /// ISO 8608 random road.
     Iso8608,
+    /// Random-phase multisine (periodic; the best linear approximation over realizations).
+    Multisine,
 }
 
 /// A composite chirp segment.

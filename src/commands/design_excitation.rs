@@ -1,0 +1,212 @@
+//! `frfsweep design-excitation`: the cheapest excitation that reaches a worst relative FRF
+//! error over a band on a sweep file's car, written as a copy of the file.
+//!
+//! The car is linearised about static equilibrium (tangent spring stiffness at rest, damper
+//! slope `(F(+δv) - F(-δv)) / 2δv` at `δv` = 1 mm/s, tire as given) and its two modes
+//! `(f_n, ζ)` found. The design is a flat random-phase multisine over the band:
+//!
+//! - line spacing `Δf ≤ min B_r / 5` over the modes, `B_r = 2 ζ f_n` the half-power bandwidth,
+//!   so at least five lines fall within every resonance's half-power band; `Δf = f_s / N` for
+//!   the smallest whole `N` (a period of `N` output samples, so the rectangular window is exact);
+//! - `n_t` transient periods of `T = 1/Δf` such that the slowest free decay `e^{-σ n_t T}`,
+//!   `σ = min ζ ω_n`, is below a hundredth of the target (the residue of the start-up transient in
+//!   the measured period is then below the target at every line);
+//! - one measured period for a linear car (the simulation has no noise, so one period is
+//!   exact); two periods and eight realizations for a nonlinear one, whose BLA carries a
+//!   standard error `σ_s / √R` from its distortion level `σ_s`: `R ≥ (σ_s / REL)²`.
+//!
+//! The predicted error is `e^{-σ n_t T}` plus RK4's relative error at the top line,
+//! `(ω h)⁴ / 120` (`h` the time step). A chirp needs a tail, overlap and a resolution that
+//! resolves the same bandwidths and is never cheaper here, so the designer writes multisines.
+
+use crate::analytic::{natural_modes, LinearQuarterCar};
+use crate::error::{Error, Result};
+use crate::sweep::SweepFile;
+use std::path::{Path, PathBuf};
+
+/// Options of the command.
+#[derive(Debug, Clone)]
+pub struct DesignOptions {
+    /// The sweep file to start from.
+    pub input: PathBuf,
+    /// Worst relative FRF error wanted over the band (1).
+    pub target: f64,
+    /// Band `[lo, hi]` (Hz).
+    pub band: (f64, f64),
+    /// Where the new file goes.
+    pub out: PathBuf,
+}
+
+/// The designed excitation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// The car linearised about static equilibrium.
+    pub linear: LinearQuarterCar,
+    /// Whether the file's car is linear (no linearisation was needed).
+    pub car_is_linear: bool,
+    /// Line spacing (Hz).
+    pub resolution: f64,
+    /// Discarded periods.
+    pub transient_periods: usize,
+    /// Measured periods.
+    pub periods: usize,
+    /// Realizations.
+    pub realizations: usize,
+    /// Simulated time per realization (s).
+    pub duration: f64,
+    /// Predicted worst relative FRF error at the lines (1).
+    pub predicted_error: f64,
+    /// The new file's text.
+    pub text: String,
+    /// What the user should know.
+    pub notes: Vec<String>,
+}
+
+/// Designs the excitation for `file`.
+pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design> {
+    let bad = |flag: &str, why: String| Error::Other(format!("--{flag}: {why}"));
+    if !(target > 0.0 && target < 1.0) {
+        return Err(bad("target", format!("must lie in (0, 1) (got {target})")));
+    }
+    if !(band.0 > 0.0 && band.1 > band.0 && band.1.is_finite()) {
+        return Err(bad(
+            "band",
+            format!("needs 0 < lo < hi in Hz (got {},{})", band.0, band.1),
+        ));
+    }
+    let plan = file.plan(0)?;
+    let car = &plan.car;
+    let exact = LinearQuarterCar::from_car(car);
+    let linear = match exact {
+        Some(l) => l,
+        None => {
+            let eq = crate::model::equilibrium::solve_static(car)
+                .map_err(|e| Error::Other(format!("{}: {e}", file.source.name)))?;
+            let dv = 1e-3;
+            let slope =
+                (car.damper.static_force(dv, 0.0) - car.damper.static_force(-dv, 0.0)) / (2.0 * dv);
+            LinearQuarterCar {
+                sprung_mass: car.sprung_mass,
+                unsprung_mass: car.unsprung_mass,
+                spring_rate: eq.spring_stiffness,
+                damping: slope,
+                tire_stiffness: car.tire.stiffness,
+                tire_damping: car.tire.damping,
+            }
+        }
+    };
+    let modes = natural_modes(&linear);
+    let fs = 1.0 / (plan.dt * plan.decimation as f64);
+    if band.1 >= 0.5 * fs {
+        return Err(bad(
+            "band",
+            format!(
+                "reaches the Nyquist frequency {} Hz of the file's output rate",
+                0.5 * fs
+            ),
+        ));
+    }
+    let bandwidth = modes
+        .iter()
+        .map(|m| 2.0 * m.damping_ratio.min(1.0) * m.undamped_freq_hz)
+        .fold(f64::INFINITY, f64::min);
+    let df_max = (bandwidth / 5.0).min(band.0);
+    let samples = (fs / df_max).ceil() as usize;
+    let resolution = fs / samples as f64;
+    let period = 1.0 / resolution;
+    let sigma = modes
+        .iter()
+        .map(|m| m.damping_ratio.min(1.0) * std::f64::consts::TAU * m.undamped_freq_hz)
+        .fold(f64::INFINITY, f64::min);
+    let transient_periods = ((100.0 / target).ln() / (sigma * period)).ceil().max(1.0) as usize;
+    let (periods, realizations) = if exact.is_some() { (1, 1) } else { (2, 8) };
+    let duration = (transient_periods + periods) as f64 * period;
+    let rk4 = (std::f64::consts::TAU * band.1 * plan.dt).powi(4) / 120.0;
+    let predicted_error = (-sigma * transient_periods as f64 * period).exp() + rk4;
+    let mut notes = vec![];
+    if exact.is_none() {
+        notes.push(format!(
+            "the car is nonlinear: linearised about static equilibrium (spring {:.0} N/m, damper {:.0} N s/m); \
+             the BLA's standard error is σ_s/√R for a distortion level σ_s (the run's distortion_*.npy): \
+             reaching {target} needs R ≥ (σ_s/{target})², e.g. R = {} at σ_s = 1 %; the file runs 8 realizations, \
+             raise excitation.realizations after reading σ_s",
+            linear.spring_rate,
+            linear.damping,
+            ((0.01 / target).powi(2)).ceil()
+        ));
+    }
+    // the copy: the excitation replaced, [spectral] dropped (the multisine sets its own), axes
+    // of the old excitation's keys (other than the amplitude) dropped
+    let mut t = file.table.clone();
+    let amplitude = file.spec.excitation.amplitude.unwrap_or(0.005);
+    let mut e = toml::Table::new();
+    e.insert("kind".into(), "multisine".into());
+    e.insert("amplitude".into(), amplitude.into());
+    e.insert(
+        "band".into(),
+        toml::Value::Array(vec![band.0.into(), band.1.into()]),
+    );
+    e.insert("resolution".into(), resolution.into());
+    e.insert("periods".into(), (periods as i64).into());
+    e.insert(
+        "transient_periods".into(),
+        (transient_periods as i64).into(),
+    );
+    e.insert("realizations".into(), (realizations as i64).into());
+    e.insert("seed".into(), 1i64.into());
+    e.insert("profile".into(), "flat".into());
+    e.insert("lines".into(), "all".into());
+    t.insert("excitation".into(), toml::Value::Table(e));
+    if t.remove("spectral").is_some() {
+        notes.push("[spectral] removed: the multisine sets its own analysis".into());
+    }
+    if let Some(toml::Value::Array(axes)) = t.get_mut("axis") {
+        axes.retain(|a| {
+            let p = a.get("parameter").and_then(|p| p.as_str()).unwrap_or("");
+            let keep = !p.starts_with("excitation.") || p == "excitation.amplitude";
+            if !keep {
+                notes.push(format!(
+                    "axis on \"{p}\" removed: the multisine does not read it"
+                ));
+            }
+            keep
+        });
+    }
+    let name = format!("{}-designed", file.spec.name);
+    t.insert("name".into(), name.clone().into());
+    t.insert("output".into(), format!("out/{name}").into());
+    let body =
+        toml::to_string(&t).map_err(|e| Error::Other(format!("writing the designed file: {e}")))?;
+    let text = format!(
+        "# Written by `frfsweep design-excitation {} --target {target} --band {},{}`: a flat multisine\n\
+         # at {resolution} Hz ({period} s period), {transient_periods} transient + {periods} measured period(s), \
+         {realizations} realization(s):\n# {duration} s simulated per realization, predicted worst relative FRF error {predicted_error:.2e}.\n{body}",
+        file.source.name, band.0, band.1
+    );
+    // the design must parse as a sweep file
+    SweepFile::parse(&name, &text)?;
+    Ok(Design {
+        linear,
+        car_is_linear: exact.is_some(),
+        resolution,
+        transient_periods,
+        periods,
+        realizations,
+        duration,
+        predicted_error,
+        text,
+        notes,
+    })
+}
+
+/// Loads `o.input`, designs, and writes the new file to `o.out` (atomically).
+pub fn run(o: &DesignOptions) -> Result<Design> {
+    let file = SweepFile::load(&o.input)?;
+    let d = design(&file, o.target, o.band)?;
+    write(&o.out, &d.text)?;
+    Ok(d)
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    crate::output::write_string(path, text)
+}
