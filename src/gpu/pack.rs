@@ -312,7 +312,7 @@ impl Batch {
             if per_step > budget {
                 let rest = iterations_per_step(max_seg, 0, shader_harmonics as u64, min_dec);
                 return Err(unsupported(format!(
-                    "excitation.road_harmonics = {max_harm}: one RK4 step runs {per_step} shader loop \
+                    "excitation.road_harmonics = {max_harm} (or a multisine of as many lines): one RK4 step runs {per_step} shader loop \
                      iterations, and this adapter (a software rasterizer) ends an invocation's \
                      loops after {limit} without a word; at most {} road harmonics run on it \
                      (--engine cpu runs any number)",
