@@ -282,14 +282,11 @@ fn real_main() -> Result<()> {
             allow_large,
         } => {
             let f = load(&file)?;
-            let (engine, notice) = frfsweep::select::select(engine, f.spec.integration.precision)?;
-            let batch_size = batch_size.unwrap_or_else(|| engine.preferred_batch_size());
-            let threads = rayon::current_num_threads();
-            frfsweep::sweep::budget::estimate(&f, batch_size, threads)?
-                .refuse(&f, &frfsweep::sweep::budget::Limits::here(allow_large))?;
+            let launch = run::launch::prepare(&f, engine, batch_size, allow_large)?;
             if !quiet {
-                eprintln!("{notice}");
+                eprintln!("{}", launch.notice);
             }
+            let (engine, batch_size) = (launch.engine, launch.batch_size);
             let opts = RunOptions {
                 out,
                 quiet,

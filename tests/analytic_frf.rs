@@ -163,7 +163,7 @@ fn identities_between_responses() {
                 let d = g(Response::SuspensionDeflection, i);
                 assert!((d - (zu - zs)).norm() <= 1e-13 * (zu.norm() + zs.norm()));
                 // Tire force kt (1 - H_zm) + jω ct (1 - H_zm).
-                let ft = g(Response::DynamicTireForce, i);
+                let ft = g(Response::TireForce, i);
                 let one_minus = Complex::new(1.0, 0.0) - zu;
                 let want = one_minus * p.tire_stiffness + jw * one_minus * p.tire_damping;
                 // `1 - H_zm` here is rounded to ~eps absolute (|H_zm| ≈ 1 at
@@ -192,7 +192,7 @@ fn sprung_mass_force_balance() {
         assert!(rel_err(acc, rhs) < 1e-10, "f={f}");
         // Wheel: m z_m'' = -(k + cs)(z_m - z_M) + F_tire.
         let acc_u = frf(&p, Response::UnsprungAcceleration, f);
-        let ft = frf(&p, Response::DynamicTireForce, f);
+        let ft = frf(&p, Response::TireForce, f);
         let rhs = (ft - (jw * p.damping + p.spring_rate) * defl) / p.unsprung_mass;
         assert!(rel_err(acc_u, rhs) < 1e-9, "f={f}");
     }
@@ -210,14 +210,14 @@ fn low_frequency_limits() {
             assert!(h0[Response::SprungAcceleration.index()].norm() < 1e-12);
             assert!(h0[Response::UnsprungAcceleration.index()].norm() < 1e-12);
             assert!(h0[Response::SuspensionDeflection.index()].norm() < 1e-12);
-            assert!(h0[Response::DynamicTireForce.index()].norm() < 1e-9);
+            assert!(h0[Response::TireForce.index()].norm() < 1e-9);
             // Approaching 0 Hz: errors shrink with f.
             let mut prev = f64::INFINITY;
             for f in [1e-1, 1e-2, 1e-3, 1e-4] {
                 let zs = frf(&p, Response::SprungDisplacement, f);
                 let zu = frf(&p, Response::UnsprungDisplacement, f);
                 let d = frf(&p, Response::SuspensionDeflection, f);
-                let ft = frf(&p, Response::DynamicTireForce, f);
+                let ft = frf(&p, Response::TireForce, f);
                 let e = (zs - 1.0)
                     .norm()
                     .max((zu - 1.0).norm())
@@ -245,7 +245,7 @@ fn high_frequency_limits() {
         "{} vs {asym}",
         zs.norm()
     );
-    let ft = frf(&p, Response::DynamicTireForce, f);
+    let ft = frf(&p, Response::TireForce, f);
     assert!((ft / p.tire_stiffness - 1.0).norm() < 1e-3, "{ft}");
 }
 
@@ -349,7 +349,7 @@ fn response_names_and_units() {
             "sprung_acceleration",
             "unsprung_acceleration",
             "suspension_deflection",
-            "dynamic_tire_force"
+            "tire_force"
         ]
     );
     for (i, r) in Response::ALL.iter().enumerate() {
@@ -362,7 +362,7 @@ fn response_names_and_units() {
     assert_eq!(Response::SuspensionDeflection.unit(), "m/m");
     assert_eq!(Response::SprungAcceleration.unit(), "(m/s^2)/m");
     assert_eq!(Response::UnsprungAcceleration.unit(), "(m/s^2)/m");
-    assert_eq!(Response::DynamicTireForce.unit(), "N/m");
+    assert_eq!(Response::TireForce.unit(), "N/m");
 }
 
 #[test]
@@ -379,7 +379,7 @@ fn state_space_matrices() {
     assert_eq!(ss.b0[3], p.tire_stiffness / m);
     assert_eq!(ss.b1[3], p.tire_damping / m);
     assert_eq!(ss.b0.rows(0, 3).norm(), 0.0);
-    let r = Response::DynamicTireForce.index();
+    let r = Response::TireForce.index();
     assert_eq!(ss.d0[r], p.tire_stiffness);
     assert_eq!(ss.d1[r], p.tire_damping);
     assert_eq!(ss.c[(r, 2)], -p.tire_stiffness);

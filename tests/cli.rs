@@ -206,5 +206,5 @@ fn analytic_writes_bode_data_of_a_linear_file() {
         frfsweep::output::npy::read_f64(&out.join("gain_sprung_displacement.npy")).unwrap();
     assert_eq!(shape, vec![50]);
     assert!((g[0] - 1.0).abs() < 0.01, "static gain {}", g[0]);
-    assert!(out.join("bode_dynamic_tire_force.png").exists());
+    assert!(out.join("bode_tire_force.png").exists());
 }

@@ -100,7 +100,7 @@ fn tire_gain(f: f64) -> f64 {
         tire_stiffness: 200_000.0,
         tire_damping: 0.0,
     };
-    frf(&lin, AResponse::DynamicTireForce, f).norm()
+    frf(&lin, AResponse::TireForce, f).norm()
 }
 
 fn lift_off_run(amplitude: f64, f: f64) -> (f64, f64) {

@@ -79,7 +79,7 @@ fn eusama_of_a_linear_wheel_matches_its_analytic_tire_force_frf() {
             .map(|i| i as f64 * 0.01)
             .map(|f| {
                 (
-                    analytic::frf(&lin, analytic::Response::DynamicTireForce, f).norm(),
+                    analytic::frf(&lin, analytic::Response::TireForce, f).norm(),
                     f,
                 )
             })

@@ -280,7 +280,7 @@ fn linear_map_by_chirp_per_amplitude_equals_the_analytic_frf() {
     for v in &res.variants {
         let s = v.spectra.as_ref().unwrap();
         for (j, &f) in s.freqs.iter().enumerate() {
-            let h = analytic::frf(&lin, analytic::Response::DynamicTireForce, f);
+            let h = analytic::frf(&lin, analytic::Response::TireForce, f);
             assert!((s.h1[k][j].norm() / h.norm() - 1.0).abs() < 0.01, "{f} Hz");
         }
     }

@@ -18,7 +18,7 @@
 //! sprung_acceleration     (jω)² H_zM                               (m/s²)/m
 //! unsprung_acceleration   (jω)² H_zm                               (m/s²)/m
 //! suspension_deflection   H_zm - H_zM   (compression positive)     m/m
-//! dynamic_tire_force      (kt + jω ct)(1 - H_zm)                   N/m
+//! tire_force              (kt + jω ct)(1 - H_zm), dynamic part     N/m
 //! ```
 //!
 //! The paper's suspension deflection is `z_M - z_m`: same magnitude, phase

@@ -27,7 +27,7 @@
 //! sprung_acceleration    z_M''               [ -k/M  -c/M   k/M   c/M ] |  0  |  0
 //! unsprung_acceleration  z_m''               [  k/m   c/m -(k+kt)/m -(c+ct)/m ] | kt/m | ct/m
 //! suspension_deflection  z_m - z_M           [ -1     0     1     0   ] |  0  |  0
-//! dynamic_tire_force     kt(z_r-z_m)+ct(z_r'-z_m')
+//! tire_force             kt(z_r-z_m)+ct(z_r'-z_m') (dynamic part)
 //!                                            [  0     0   -kt   -ct   ] |  kt |  ct
 //! ```
 //!
@@ -88,7 +88,7 @@ pub enum Response {
     SuspensionDeflection,
     /// Dynamic tire force kt (z_r - z_m) + ct (z_r' - z_m'), compression
     /// (upward on the wheel) positive, N/m.
-    DynamicTireForce,
+    TireForce,
 }
 
 impl Response {
@@ -102,7 +102,7 @@ impl Response {
             M::SprungAcceleration => Response::SprungAcceleration,
             M::UnsprungAcceleration => Response::UnsprungAcceleration,
             M::SuspensionDeflection => Response::SuspensionDeflection,
-            M::TireForce => Response::DynamicTireForce,
+            M::TireForce => Response::TireForce,
             M::TotalTireForce | M::DamperForce => return None,
         })
     }
@@ -114,7 +114,7 @@ impl Response {
         Response::SprungAcceleration,
         Response::UnsprungAcceleration,
         Response::SuspensionDeflection,
-        Response::DynamicTireForce,
+        Response::TireForce,
     ];
 
     /// Row index of this response in `C`, `D0`, `D1` and in [`Response::ALL`].
@@ -125,7 +125,7 @@ impl Response {
             Response::SprungAcceleration => 2,
             Response::UnsprungAcceleration => 3,
             Response::SuspensionDeflection => 4,
-            Response::DynamicTireForce => 5,
+            Response::TireForce => 5,
         }
     }
 
@@ -137,7 +137,7 @@ impl Response {
             Response::SprungAcceleration => "sprung_acceleration",
             Response::UnsprungAcceleration => "unsprung_acceleration",
             Response::SuspensionDeflection => "suspension_deflection",
-            Response::DynamicTireForce => "dynamic_tire_force",
+            Response::TireForce => "tire_force",
         }
     }
 
@@ -149,7 +149,7 @@ impl Response {
             | Response::UnsprungDisplacement
             | Response::SuspensionDeflection => "m/m",
             Response::SprungAcceleration | Response::UnsprungAcceleration => "(m/s^2)/m",
-            Response::DynamicTireForce => "N/m",
+            Response::TireForce => "N/m",
         }
     }
 
@@ -240,7 +240,7 @@ impl StateSpace {
         c_out[(r, 0)] = -1.0;
         c_out[(r, 2)] = 1.0;
 
-        let r = Response::DynamicTireForce.index();
+        let r = Response::TireForce.index();
         c_out[(r, 2)] = -kt;
         c_out[(r, 3)] = -ct;
         d0[r] = kt;

@@ -187,8 +187,11 @@ pub fn merge(shards: &[PathBuf], out: &Path, overwrite: bool) -> Result<RunSumma
     }
     // Every batch against the first shard's engine (shards of one engine may still hold
     // batches of another after a GPU fallback), and every batch file verified.
-    let file = SweepFile::parse(&name, &text)?;
-    if crate::run::writer::spec_hash(&file.source.text) != f.spec_hash {
+    let base = std::path::Path::new(&name)
+        .parent()
+        .unwrap_or(std::path::Path::new(""));
+    let file = SweepFile::parse_in(&name, &text, base)?;
+    if file.spec_hash() != f.spec_hash {
         return Err(Error::Other(
             "the shards' spec text does not match their hash".into(),
         ));

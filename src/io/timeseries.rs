@@ -14,6 +14,11 @@
 //!   or a 1-D array of shape `[samples]`, a single column `"0"`. The dtype
 //!   may be `f8`, `f4`, `i8` or `i4` (either byte order); values are
 //!   converted to `f64` and must be finite.
+//! * **MATLAB** (`.mat`, Level 5 / v7 as `save` writes by default, compressed or not): every
+//!   real numeric vector variable (`n x 1` or `1 x n`) is a column named by the variable; an
+//!   `n x k` matrix `data` gives columns `data_1` .. `data_k` (MATLAB's column numbers); 1 x 1
+//!   variables (a saved `fs`) are not columns. Values are converted to `f64` and must be
+//!   finite. v7.3 files (HDF5) are not read: `save -v7` writes one this reads.
 //!
 //! Line numbers in errors are 1-based lines of the file (the header is line
 //! 1); `.npy` positions are 0-based sample (row) indices.
@@ -40,8 +45,8 @@ pub enum TimeseriesError {
         /// The underlying error.
         source: std::io::Error,
     },
-    /// The file extension is neither `.csv` nor `.npy`.
-    #[error("{}: unsupported file type (expected a .csv or .npy file)", path.display())]
+    /// The file extension is none of `.csv`, `.npy`, `.mat`.
+    #[error("{}: unsupported file type (expected a .csv, .npy or .mat file)", path.display())]
     UnsupportedFormat {
         /// The file.
         path: PathBuf,
@@ -165,6 +170,14 @@ pub enum TimeseriesError {
         /// 1-based line, 0 if unknown.
         line: u64,
         /// What the CSV reader said.
+        message: String,
+    },
+    /// The `.mat` file or one of its variables is not usable.
+    #[error("{}: unusable .mat file: {message}", path.display())]
+    Mat {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
         message: String,
     },
     /// The `.npy` header, shape or dtype is not usable.
@@ -303,6 +316,7 @@ pub fn load(path: impl AsRef<Path>) -> Result<TimeSeries, TimeseriesError> {
     match extension(path).as_deref() {
         Some("csv") => load_csv(path),
         Some("npy") => load_npy(path),
+        Some("mat") => load_mat(path),
         _ => Err(TimeseriesError::UnsupportedFormat {
             path: path.to_path_buf(),
         }),
@@ -416,6 +430,89 @@ fn csv_kind_message(kind: &csv::ErrorKind) -> String {
         csv::ErrorKind::Utf8 { err, .. } => format!("invalid UTF-8: {err}"),
         other => format!("{other:?}"),
     }
+}
+
+/// Load a MATLAB `.mat` file (Level 5, compressed or not): see the module docs.
+pub fn load_mat(path: impl AsRef<Path>) -> Result<TimeSeries, TimeseriesError> {
+    use matfile::NumericData as D;
+    let path = path.as_ref();
+    let mat_err = |message: String| TimeseriesError::Mat {
+        path: path.to_path_buf(),
+        message,
+    };
+    let bytes = fs::read(path).map_err(io_err(path))?;
+    if bytes.is_empty() {
+        return Err(TimeseriesError::Empty {
+            path: path.to_path_buf(),
+        });
+    }
+    if bytes.get(512..520) == Some(&b"\x89HDF\r\n\x1a\n"[..]) {
+        return Err(mat_err(
+            "a v7.3 (HDF5) MAT-file; save it with `save(..., '-v7')`".into(),
+        ));
+    }
+    let m = matfile::MatFile::parse(&bytes[..])
+        .map_err(|e| mat_err(format!("not a Level 5 MAT-file ({e:?})")))?;
+    let mut names = Vec::new();
+    let mut columns = Vec::new();
+    for a in m.arrays() {
+        let name = a.name().to_string();
+        let size = a.size().clone();
+        let real: Vec<f64> = match a.data() {
+            D::Double { real, imag: None } => real.clone(),
+            D::Single { real, imag: None } => real.iter().map(|&v| v as f64).collect(),
+            D::Int8 { real, imag: None } => real.iter().map(|&v| v as f64).collect(),
+            D::UInt8 { real, imag: None } => real.iter().map(|&v| v as f64).collect(),
+            D::Int16 { real, imag: None } => real.iter().map(|&v| v as f64).collect(),
+            D::UInt16 { real, imag: None } => real.iter().map(|&v| v as f64).collect(),
+            D::Int32 { real, imag: None } => real.iter().map(|&v| v as f64).collect(),
+            D::UInt32 { real, imag: None } => real.iter().map(|&v| v as f64).collect(),
+            D::Int64 { real, imag: None } => real.iter().map(|&v| v as f64).collect(),
+            D::UInt64 { real, imag: None } => real.iter().map(|&v| v as f64).collect(),
+            _ => {
+                return Err(mat_err(format!(
+                    "variable {name:?} is complex: give real columns"
+                )))
+            }
+        };
+        if real.len() <= 1 {
+            continue;
+        }
+        let (rows, cols) = match size.as_slice() {
+            [r, c] if *r == 1 || *c == 1 => (real.len(), 1),
+            [r, c] => (*r, *c),
+            s => {
+                return Err(mat_err(format!(
+                    "variable {name:?} has {} dimensions {s:?}: give vectors or a [samples, columns] matrix",
+                    s.len()
+                )))
+            }
+        };
+        for c in 0..cols {
+            // MATLAB stores column-major: column c is one run of `rows` values.
+            let col = real[c * rows..(c + 1) * rows].to_vec();
+            if let Some(r) = col.iter().position(|v| !v.is_finite()) {
+                return Err(TimeseriesError::NonFiniteNpy {
+                    path: path.to_path_buf(),
+                    row: r,
+                    column: name.clone(),
+                    value: col[r],
+                });
+            }
+            names.push(if cols == 1 {
+                name.clone()
+            } else {
+                format!("{name}_{}", c + 1)
+            });
+            columns.push(col);
+        }
+    }
+    if columns.is_empty() {
+        return Err(TimeseriesError::NoData {
+            path: path.to_path_buf(),
+        });
+    }
+    TimeSeries::new(path.display().to_string(), names, columns)
 }
 
 /// Load a `.npy` file: 2-D `[samples, columns]` or 1-D `[samples]`.

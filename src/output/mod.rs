@@ -3,8 +3,9 @@
 //! `"status": "complete"` is not a finished run).
 
 pub mod atomic;
+pub mod mat;
 pub mod npy;
 pub mod table;
 
 pub use atomic::{write_atomic, write_string};
-pub use table::write_csv;
+pub use table::{write_csv, write_csv_typed};

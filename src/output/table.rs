@@ -11,13 +11,30 @@ pub fn write_csv(
     header: &[String],
     rows: impl IntoIterator<Item = Vec<f64>>,
 ) -> Result<()> {
+    write_csv_typed(path, header, &[], rows)
+}
+
+/// [`write_csv`] with the columns listed in `integer` (indices, counts) written as integers
+/// (`3`, not `3.0`); their values are whole numbers below 2^53 by construction.
+pub fn write_csv_typed(
+    path: &Path,
+    header: &[String],
+    integer: &[usize],
+    rows: impl IntoIterator<Item = Vec<f64>>,
+) -> Result<()> {
     write_atomic(path, |w| {
         let mut out = csv::Writer::from_writer(w);
         let io = |e: csv::Error| std::io::Error::other(e.to_string());
         out.write_record(header).map_err(io)?;
         for row in rows {
-            out.write_record(row.iter().map(|v| format_number(*v)))
-                .map_err(io)?;
+            out.write_record(row.iter().enumerate().map(|(j, v)| {
+                if integer.contains(&j) && v.is_finite() && v.fract() == 0.0 {
+                    format!("{}", *v as i64)
+                } else {
+                    format_number(*v)
+                }
+            }))
+            .map_err(io)?;
         }
         out.flush()
     })

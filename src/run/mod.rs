@@ -2,6 +2,7 @@
 //! metrics as it finishes, write the run directory.
 
 pub mod figures;
+pub mod launch;
 pub mod progress;
 pub mod results;
 pub mod rundir;
@@ -230,6 +231,18 @@ pub struct Invocation {
 /// `--shard I/N` runs a share of the variants), then the run directory assembled from the
 /// batch files. The directory is locked ([`rundir::lock`]) for the whole run.
 pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Result<RunSummary> {
+    run_on_observed(engine, file, opts, &mut |_, _| {})
+}
+
+/// [`run_on`], calling `on_batch(done, total)` (variants) after each finished batch and once
+/// before the first: how the Python package reports progress and notices Ctrl-C (it calls
+/// [`request_stop`]).
+pub fn run_on_observed(
+    engine: &dyn Engine,
+    file: &SweepFile,
+    opts: &RunOptions,
+    on_batch: &mut dyn FnMut(usize, usize),
+) -> Result<RunSummary> {
     let t0 = Instant::now();
     let started = std::time::SystemTime::now();
     let dir = out_dir(file, opts);
@@ -242,7 +255,7 @@ pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Resul
     }
     let _lock = rundir::lock(&dir)?;
     let fresh = store::Progress::new(
-        writer::spec_hash(&file.source.text),
+        file.spec_hash(),
         file.len(),
         opts.batch_size,
         opts.shard,
@@ -265,7 +278,7 @@ pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Resul
                 && p.layout == fresh.layout;
             if !same {
                 return Err(Error::Other(format!(
-                    "{}: cannot resume: it was started with another sweep file, batch size or shard (spec {} batch {} shard {}/{}, now spec {} batch {} shard {}/{})",
+                    "{}: cannot resume: it was started with another sweep file (or table file), batch size or shard (spec {} batch {} shard {}/{}, now spec {} batch {} shard {}/{})",
                     dir.display(), p.spec_hash, p.batch_size, p.shard.0, p.shard.1,
                     fresh.spec_hash, fresh.batch_size, fresh.shard.0, fresh.shard.1
                 )));
@@ -323,6 +336,7 @@ pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Resul
     };
     let device_at_start = engine.device_seconds();
     STOP.store(false, Ordering::SeqCst);
+    on_batch(done_variants, total_variants);
     for (k, range) in todo.iter().enumerate() {
         if STOP.load(Ordering::SeqCst) {
             bar.finish();
@@ -363,6 +377,7 @@ pub fn run_on(engine: &dyn Engine, file: &SweepFile, opts: &RunOptions) -> Resul
             .zip(device_at_start)
             .map(|(now, start)| now - start);
         done_variants += metrics.len();
+        on_batch(done_variants, total_variants);
         bar.batch(
             done_variants,
             steps as f64 * file.spec.integration.dt,

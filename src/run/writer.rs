@@ -3,7 +3,8 @@
 
 use super::SweepResults;
 use crate::error::{Error, Result};
-use crate::output::{npy, write_csv, write_string};
+use crate::output::{mat, npy, write_csv, write_csv_typed, write_string};
+use crate::sweep::units::parameter_unit;
 use crate::sweep::SweepFile;
 use serde_json::json;
 use std::path::Path;
@@ -28,18 +29,99 @@ pub fn prepare(dir: &Path) -> Result<()> {
 
 /// Writes the recorded time history of variant `i` as `history_<i>.csv`.
 pub fn write_history(dir: &Path, i: usize, h: &[crate::model::ResponseSample]) -> Result<()> {
-    let mut header = vec!["t".to_string(), "road_displacement".to_string()];
-    header.extend(
-        crate::model::Response::ALL
-            .iter()
-            .map(|r| r.name().to_string()),
-    );
+    let header = history_header();
     let rows = h.iter().map(|s| {
         let mut row = vec![s.t, s.road];
         row.extend(s.values);
         row
     });
     write_csv(&dir.join(format!("history_{i}.csv")), &header, rows)
+}
+
+/// The header of `history_<i>.csv`: time, road displacement and every response.
+fn history_header() -> Vec<String> {
+    let mut header = vec!["t".to_string(), "road_displacement".to_string()];
+    header.extend(
+        crate::model::Response::ALL
+            .iter()
+            .map(|r| r.name().to_string()),
+    );
+    header
+}
+
+/// The dimension names of the variant grid: one per grid axis (its parameter, `.` as `_`, as in
+/// `axis_<parameter>.npy`), `sample` for the one dimension of sampled axes, `variant` for the
+/// one variant of a file without axes.
+pub fn grid_dims(file: &SweepFile) -> Vec<String> {
+    if file.axes.is_empty() {
+        return vec!["variant".into()];
+    }
+    let mut dims: Vec<String> = vec![String::new(); file.shape().len()];
+    for a in &file.axes {
+        dims[a.dim] = if a.kind == "grid" {
+            safe(&a.parameter)
+        } else {
+            "sample".into()
+        };
+    }
+    dims
+}
+
+/// The unit of a CSV column of a run directory, from its name: `variant` and `steps` are counts
+/// (1); an axis parameter has its key's unit; `<quantity>_<response>` the quantity's unit for
+/// that response (`gain_` its FRF unit, `peak_` its own unit, `phase_` rad, ...).
+pub fn column_unit(
+    column: &str,
+    file: &SweepFile,
+    responses: &[crate::model::Response],
+) -> &'static str {
+    use crate::model::Response;
+    if file.axes.iter().any(|a| a.parameter == column) {
+        return parameter_unit(column).unwrap_or("unknown");
+    }
+    match column {
+        "variant" | "steps" | "lift_off_fraction" | "bump_stop_fraction" => return "1",
+        "frequency" => return "Hz",
+        "diverged_at" | "t" => return "s",
+        "road_displacement" => return "m",
+        _ => {}
+    }
+    if let Some(r) = Response::from_name(column) {
+        return r.unit();
+    }
+    let all: Vec<Response> = responses
+        .iter()
+        .copied()
+        .chain(Response::ALL.iter().copied())
+        .collect();
+    for r in all {
+        let Some(q) = column
+            .strip_suffix(r.name())
+            .and_then(|q| q.strip_suffix('_'))
+        else {
+            continue;
+        };
+        return match q {
+            "gain" | "analytic_gain" | "h1_gain" | "h2_gain" => r.frf_unit(),
+            "phase" | "analytic_phase" | "h1_phase" => "rad",
+            "thd" | "coherence" => "1",
+            "peak" | "rms" => r.unit(),
+            _ => "unknown",
+        };
+    }
+    "unknown"
+}
+
+/// `[{name, unit}]` of a CSV header, for the manifest's `columns`.
+fn columns_json(
+    header: &[String],
+    file: &SweepFile,
+    responses: &[crate::model::Response],
+) -> serde_json::Value {
+    json!(header
+        .iter()
+        .map(|h| json!({"name": h, "unit": column_unit(h, file, responses)}))
+        .collect::<Vec<_>>())
 }
 
 /// What the manifest says about where the run's compute came from.
@@ -185,16 +267,54 @@ pub fn write(
     let formats = &file.spec.outputs.formats;
     let npy_on = formats.iter().any(|f| f == "npy");
     let csv_on = formats.iter().any(|f| f == "csv");
-    let mut put = |name: String, shape: &[usize], data: Vec<f64>| -> Result<()> {
+    let mat_on = formats.iter().any(|f| f == "mat");
+    let grid = grid_dims(file);
+    let dims = |extra: &[&str]| -> Vec<String> {
+        grid.iter()
+            .cloned()
+            .chain(extra.iter().map(|s| s.to_string()))
+            .collect()
+    };
+    // Every array: its file, unit and dimension names go to the manifest; its data to `.npy`
+    // and, with `mat`, to the one `.mat` file of the run.
+    let mut arrays: Vec<serde_json::Value> = Vec::new();
+    let mut mat_vars: Vec<mat::Variable> = Vec::new();
+    let mut put = |name: String,
+                   unit: &str,
+                   dim_names: Vec<String>,
+                   shape: &[usize],
+                   data: Vec<f64>|
+     -> Result<()> {
+        arrays.push(json!({
+            "name": name.trim_end_matches(".npy"),
+            "file": npy_on.then_some(&name),
+            "unit": unit,
+            "dims": dim_names,
+            "shape": shape,
+        }));
         if npy_on {
             npy::write_f64(&dir.join(&name), shape, &data)?;
-            files.push(name);
+            files.push(name.clone());
+        }
+        if mat_on {
+            mat_vars.push(mat::Variable {
+                name: name.trim_end_matches(".npy").to_string(),
+                shape: shape.to_vec(),
+                data,
+            });
         }
         Ok(())
     };
     for a in &file.axes {
+        let dim = if file.is_grid() {
+            safe(&a.parameter)
+        } else {
+            "sample".to_string()
+        };
         put(
             format!("axis_{}.npy", safe(&a.parameter)),
+            parameter_unit(&a.parameter).unwrap_or("unknown"),
+            vec![dim],
             &[a.values.len()],
             a.values.clone(),
         )?;
@@ -211,37 +331,65 @@ pub fn write(
         if has_frf {
             put(
                 format!("gain_{}.npy", r.name()),
+                r.frf_unit(),
+                dims(&[]),
                 &shape,
                 col(&|v| v.frf[k].norm()),
             )?;
             put(
                 format!("phase_{}.npy", r.name()),
+                "rad",
+                dims(&[]),
                 &shape,
                 col(&|v| v.frf[k].arg()),
             )?;
-            put(format!("thd_{}.npy", r.name()), &shape, col(&|v| v.thd[k]))?;
+            put(
+                format!("thd_{}.npy", r.name()),
+                "1",
+                dims(&[]),
+                &shape,
+                col(&|v| v.thd[k]),
+            )?;
         }
         put(
             format!("peak_{}.npy", r.name()),
+            r.unit(),
+            dims(&[]),
             &shape,
             col(&|v| v.peak[k]),
         )?;
-        put(format!("rms_{}.npy", r.name()), &shape, col(&|v| v.rms[k]))?;
+        put(
+            format!("rms_{}.npy", r.name()),
+            r.unit(),
+            dims(&[]),
+            &shape,
+            col(&|v| v.rms[k]),
+        )?;
     }
     let col = |f: &dyn Fn(&super::VariantMetrics) -> f64| -> Vec<f64> {
         res.variants.iter().map(f).collect()
     };
     put(
         "lift_off_fraction.npy".into(),
+        "1",
+        dims(&[]),
         &shape,
         col(&|v| v.lift_off_fraction),
     )?;
     put(
         "bump_stop_fraction.npy".into(),
+        "1",
+        dims(&[]),
         &shape,
         col(&|v| v.bump_stop_fraction),
     )?;
-    put("diverged_at.npy".into(), &shape, col(&|v| v.diverged_at))?;
+    put(
+        "diverged_at.npy".into(),
+        "s",
+        dims(&[]),
+        &shape,
+        col(&|v| v.diverged_at),
+    )?;
     if let Some(edges) = &res.histogram_edges {
         let bins = edges.len() - 1;
         let w = edges[1] - edges[0];
@@ -253,19 +401,35 @@ pub fn write(
         }
         let mut hshape = shape.clone();
         hshape.push(bins);
-        put("deflection_pdf.npy".into(), &hshape, data)?;
+        put(
+            "deflection_pdf.npy".into(),
+            "1/m",
+            dims(&["bin"]),
+            &hshape,
+            data,
+        )?;
         put(
             "deflection_bin_edges.npy".into(),
+            "m",
+            vec!["bin_edge".into()],
             &[edges.len()],
             edges.clone(),
         )?;
     }
+    // The CSV tables written, with their headers (for the units in the manifest).
+    let mut tables: Vec<(String, Vec<String>)> = Vec::new();
     // Welch FRFs: [grid..., frequency] arrays and a long table.
     if let Some(first) = res.variants.iter().find_map(|v| v.spectra.as_ref()) {
         let nf = first.freqs.len();
         let mut sshape = shape.clone();
         sshape.push(nf);
-        put("frf_frequency.npy".into(), &[nf], first.freqs.clone())?;
+        put(
+            "frf_frequency.npy".into(),
+            "Hz",
+            vec!["frequency".into()],
+            &[nf],
+            first.freqs.clone(),
+        )?;
         let nan = vec![f64::NAN; nf];
         for (k, r) in res.responses.iter().enumerate() {
             let gather = |f: &dyn Fn(&super::results::SpectralFrf) -> Vec<f64>| -> Vec<f64> {
@@ -276,21 +440,29 @@ pub fn write(
             };
             put(
                 format!("h1_gain_{}.npy", r.name()),
+                r.frf_unit(),
+                dims(&["frequency"]),
                 &sshape,
                 gather(&|s| s.h1[k].iter().map(|h| h.norm()).collect()),
             )?;
             put(
                 format!("h1_phase_{}.npy", r.name()),
+                "rad",
+                dims(&["frequency"]),
                 &sshape,
                 gather(&|s| s.h1[k].iter().map(|h| h.arg()).collect()),
             )?;
             put(
                 format!("h2_gain_{}.npy", r.name()),
+                r.frf_unit(),
+                dims(&["frequency"]),
                 &sshape,
                 gather(&|s| s.h2[k].iter().map(|h| h.norm()).collect()),
             )?;
             put(
                 format!("coherence_{}.npy", r.name()),
+                "1",
+                dims(&["frequency"]),
                 &sshape,
                 gather(&|s| s.coherence[k].clone()),
             )?;
@@ -322,8 +494,9 @@ pub fn write(
                     rows.push(row);
                 }
             }
-            write_csv(&dir.join("frf.csv"), &header, rows)?;
+            write_csv_typed(&dir.join("frf.csv"), &header, &[0], rows)?;
             files.push("frf.csv".into());
+            tables.push(("frf.csv".into(), header));
         }
     }
     // Long-format table: one row per variant.
@@ -368,14 +541,17 @@ pub fn write(
             ]);
             row
         });
-        write_csv(&dir.join("variants.csv"), &header, rows)?;
+        let steps = header.len() - 1;
+        write_csv_typed(&dir.join("variants.csv"), &header, &[0, steps], rows)?;
         files.push("variants.csv".into());
+        tables.push(("variants.csv".into(), header));
     }
     // Histories are written as their batches finish; list those of this run.
     for &i in &file.spec.outputs.record {
         let name = format!("history_{i}.csv");
         if i < n && dir.join(&name).exists() {
-            files.push(name);
+            files.push(name.clone());
+            tables.push((name, history_header()));
         }
     }
     if let (Some(v), true) = (validation, csv_on) {
@@ -396,9 +572,19 @@ pub fn write(
             row.extend(r.values.iter().flatten());
             row
         });
-        write_csv(&dir.join("analytic_comparison.csv"), &header, rows)?;
+        write_csv_typed(&dir.join("analytic_comparison.csv"), &header, &[0], rows)?;
         files.push("analytic_comparison.csv".into());
+        tables.push(("analytic_comparison.csv".into(), header));
     }
+    if mat_on {
+        let name = "run.mat";
+        mat::write(&dir.join(name), &mat_vars)?;
+        files.push(name.into());
+    }
+    let columns: serde_json::Map<String, serde_json::Value> = tables
+        .iter()
+        .map(|(f, h)| (f.clone(), columns_json(h, file, &res.responses)))
+        .collect();
     files.extend(super::figures::write(dir, file, res, validation)?);
     let ended = SystemTime::now();
     let steps: u64 = res.variants.iter().map(|v| v.steps).sum();
@@ -415,7 +601,8 @@ pub fn write(
         "status": "complete",
         "name": file.spec.name,
         "spec_file": file.source.name,
-        "spec_hash": spec_hash(&file.source.text),
+        "spec_hash": file.spec_hash(),
+        "table_files": file.table_files,
         "spec": file.spec,
         "spec_text": file.source.text,
         "crate_version": env!("CARGO_PKG_VERSION"),
@@ -428,7 +615,16 @@ pub fn write(
         "total_seconds": t0.elapsed().as_secs_f64(),
         "variants": n,
         "shape": shape,
-        "axes": file.axes,
+        "axes": file.axes.iter().map(|a| json!({
+            "parameter": a.parameter,
+            "values": a.values,
+            "dim": a.dim,
+            "kind": a.kind,
+            "unit": parameter_unit(&a.parameter),
+        })).collect::<Vec<_>>(),
+        "dims": grid,
+        "arrays": arrays,
+        "columns": columns,
         "index_order": "C order over the axes as listed: the last axis varies fastest",
         "responses": res.responses.iter().map(|r| json!({"name": r.name(), "unit": r.unit(), "frf_unit": r.frf_unit()})).collect::<Vec<_>>(),
         "variant_steps": steps,

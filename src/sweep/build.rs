@@ -272,10 +272,10 @@ pub fn plan(spec: &SweepSpec, src: &Source, cars: &CarCache) -> Result<Plan> {
         responses.push(r);
     }
     for (i, f) in spec.outputs.formats.iter().enumerate() {
-        if !["npy", "csv", "png", "svg"].contains(&f.as_str()) {
+        if !["npy", "csv", "mat", "png", "svg"].contains(&f.as_str()) {
             return Err(c.err(
                 &format!("outputs.formats[{i}]"),
-                format!("unknown format \"{f}\"; known: npy, csv, png, svg"),
+                format!("unknown format \"{f}\"; known: npy, csv, mat, png, svg"),
             ));
         }
     }

@@ -11,8 +11,10 @@ pub mod build;
 pub mod cars;
 pub mod locate;
 pub mod spec;
+pub mod table_files;
 pub mod tables;
 pub mod timestep;
+pub mod units;
 
 pub use axis::Axis;
 pub use build::Plan;
@@ -58,13 +60,17 @@ pub struct SweepFile {
     pub axes: Vec<Axis>,
     /// The variants' cars, solved once each.
     pub cars: cars::CarCache,
+    /// Measured tables read from files ([`table_files`]): their lists are in `table` and
+    /// `spec`, their hashes in [`SweepFile::spec_hash`].
+    pub table_files: Vec<table_files::TableFile>,
 }
 
 impl SweepFile {
     /// Reads and checks a sweep file.
     pub fn load(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Self::parse(&path.display().to_string(), &text)
+        let base = path.parent().unwrap_or(Path::new(""));
+        Self::parse_in(&path.display().to_string(), &text, base)
     }
 
     /// The embedded default.
@@ -72,8 +78,14 @@ impl SweepFile {
         Self::parse("<built-in default>", DEFAULT_SWEEP)
     }
 
-    /// Parses and checks sweep-file text; `name` appears in messages.
+    /// Parses and checks sweep-file text; `name` appears in messages. Table files
+    /// ([`table_files`]) are read relative to the working directory.
     pub fn parse(name: &str, text: &str) -> Result<Self> {
+        Self::parse_in(name, text, Path::new(""))
+    }
+
+    /// [`SweepFile::parse`], table files read relative to `base`.
+    pub fn parse_in(name: &str, text: &str, base: &Path) -> Result<Self> {
         let source = Source {
             name: name.to_string(),
             text: text.to_string(),
@@ -82,8 +94,16 @@ impl SweepFile {
             file: name.to_string(),
             message: e.to_string().trim_end().to_string(),
         };
-        let table: toml::Table = toml::from_str(text).map_err(syntax)?;
-        let spec: SweepSpec = toml::from_str(text).map_err(syntax)?;
+        let mut table: toml::Table = toml::from_str(text).map_err(syntax)?;
+        let (spec, table_files): (SweepSpec, _) = if table_files::has_references(&table) {
+            let files = table_files::resolve(&mut table, &source, base)?;
+            let spec = toml::Value::Table(table.clone())
+                .try_into()
+                .map_err(syntax)?;
+            (spec, files)
+        } else {
+            (toml::from_str(text).map_err(syntax)?, vec![])
+        };
         tables::check(&table, &spec, &source)?;
         let axes = axis::resolve(&spec.axis, &source)?;
         let variants = budget::checked_variants(&axes, &source)?;
@@ -94,6 +114,7 @@ impl SweepFile {
             spec,
             axes,
             cars: Default::default(),
+            table_files,
         };
         for a in &file.axes {
             file.check_axis_parameter(a)?;
@@ -104,6 +125,17 @@ impl SweepFile {
             file.plan(file.len() - 1)?;
         }
         Ok(file)
+    }
+
+    /// FNV-1a hash (hex) identifying what a run of this file computes: of its text alone, or,
+    /// when it reads table files, of its text and each file's field and hash (a resumed run
+    /// refuses a changed table).
+    pub fn spec_hash(&self) -> String {
+        let mut text = self.source.text.clone();
+        for t in &self.table_files {
+            text.push_str(&format!("\n\0table {} {} {}", t.field, t.file, t.hash));
+        }
+        crate::run::writer::spec_hash(&text)
     }
 
     /// Number of variants.

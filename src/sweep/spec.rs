@@ -560,7 +560,8 @@ pub struct OutputsSpec {
     /// ones (worst errors printed and written to `analytic_comparison.csv`); default all.
     #[serde(default)]
     pub compare_band: Option<[f64; 2]>,
-    /// File formats: `"npy"`, `"csv"`, `"png"`, `"svg"`; default all four.
+    /// File formats: `"npy"`, `"csv"`, `"mat"` (every array in one MATLAB v5 `run.mat`),
+    /// `"png"`, `"svg"`; default `npy`, `csv`, `png`, `svg`.
     #[serde(default = "default_formats")]
     pub formats: Vec<String>,
 }
