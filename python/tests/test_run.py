@@ -129,3 +129,10 @@ def test_ctrl_c_stops_after_the_batch_in_flight_and_resume_finishes(tmp_path, cl
     cli = cli_run(DEFAULT)
     for k in ["gain_tire_force", "phase_sprung_acceleration", "rms_suspension_deflection"]:
         assert r[k].tobytes() == np.load(cli / f"{k}.npy").tobytes(), k
+
+
+def test_progress_true_draws_a_tqdm_bar(tmp_path, capsys):
+    pytest.importorskip("tqdm", reason="tqdm is not installed: the default progress bar is untested")
+    frfsweep.run(str(DEFAULT), out=tmp_path / "run", engine="cpu", batch_size=120, progress=True)
+    err = capsys.readouterr().err
+    assert "240/240" in err and "variant" in err, err
