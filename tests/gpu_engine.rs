@@ -304,16 +304,19 @@ fn select_names_the_engine_and_why() {
         // a software rasterizer is slower than the CPU engine: auto keeps the CPU
         assert!(e.name().starts_with("block-f64-"), "{}", e.name());
         assert!(
-            n.contains("software rasterizer") && n.contains(&gpu.adapter().name),
+            n.contains("is software") && n.contains(&gpu.adapter().name),
             "{n}"
         );
     } else {
         assert!(e.name().starts_with("gpu-f32"), "{}", e.name());
-        assert!(
-            n.contains("a GPU adapter is available") && n.contains("f32"),
-            "{n}"
-        );
+        assert!(n.contains("GPU found") && n.contains("f32"), "{n}");
     }
+    // one short line (issue 19: it was 250 characters)
+    assert!(
+        !n.contains('\n') && n.chars().count() <= 130,
+        "{} chars: {n}",
+        n.len()
+    );
     let (e, n) = select(EngineChoice::Gpu, Precision::F32).unwrap();
     assert!(e.name().contains(&gpu.adapter().name));
     assert!(n.contains("--engine gpu"), "{n}");

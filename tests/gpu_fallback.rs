@@ -33,10 +33,7 @@ fn without_an_adapter_auto_runs_on_the_cpu_and_gpu_is_an_error() {
     let (e, notice) = select(EngineChoice::Auto, Precision::F64).unwrap();
     assert!(e.name().starts_with("block-f64-"), "{}", e.name());
     assert!(
-        notice.starts_with(&format!(
-            "engine: {} (--engine auto: GPU: no GPU adapter",
-            e.name()
-        )),
+        notice.starts_with(&format!("engine: {} (auto: no GPU adapter", e.name())),
         "{notice}"
     );
     assert!(!notice.contains('\n'));

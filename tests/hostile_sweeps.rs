@@ -630,7 +630,7 @@ fn check_on_a_billion_variants_is_quick_and_refuses_without_the_flag() {
         out.contains("variants        1000000000")
             && out.contains("RK4 steps       about")
             && out.contains("memory          about")
-            && out.contains("time            about")
+            && out.contains("estimated time: about")
             && out.contains("OVER A LIMIT"),
         "{out}"
     );

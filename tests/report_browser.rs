@@ -121,8 +121,9 @@ fn report_html_renders_in_headless_chromium_with_nothing_outside_it() {
         .output()
         .expect("chromium runs");
     let dom = String::from_utf8_lossy(&out.stdout);
+    // the verdict the script wrote (the script's own text holds the marker too: skip it)
     let verdict = dom
-        .split("CHECK ")
+        .split("id=\"frfsweep-check\">CHECK ")
         .nth(1)
         .and_then(|s| s.split(" END").next())
         .unwrap_or_else(|| {
