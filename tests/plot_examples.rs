@@ -131,6 +131,7 @@ fn example_heatmap_gain_over_amplitude_and_frequency() {
         log_x: true,
         log_y: true,
         log_z: true,
+        outlines: vec![],
     };
     let files = heatmap(dir.join("heatmap"), &map).unwrap();
     check(

@@ -47,6 +47,7 @@ fn heat_map() -> HeatMap {
         log_x: true,
         log_y: false,
         log_z: false,
+        outlines: vec![],
     }
 }
 

@@ -62,7 +62,7 @@ fn report_of_a_run_directory() {
         assert!(md.contains(&format!("]({f})")), "{f} not in report.md");
         // embedded, not linked: the SVG twin as a data: URI
         assert!(
-            html.contains(&format!("<img src=\"data:image/svg+xml;base64,"))
+            html.contains("<img src=\"data:image/svg+xml;base64,")
                 && html.contains(&format!("alt=\"{f}\"")),
             "{f} not embedded in report.html"
         );

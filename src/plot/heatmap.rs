@@ -39,6 +39,20 @@ pub struct HeatMap {
     pub log_y: bool,
     /// Logarithmic colour scale.
     pub log_z: bool,
+    /// Regions outlined on top of the cells (lift-off, bump-stop contact), with a legend.
+    pub outlines: Vec<Outline>,
+}
+
+/// A region of cells drawn as its outline: the edges between a cell in the region and one
+/// outside it (or the map's border).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outline {
+    /// Legend entry, e.g. `wheel lift-off`.
+    pub label: String,
+    /// Row-major like [`HeatMap::z`]: whether the cell is in the region.
+    pub cells: Vec<bool>,
+    /// Line colour (RGB).
+    pub rgb: (u8, u8, u8),
 }
 
 impl Default for HeatMap {
@@ -54,6 +68,7 @@ impl Default for HeatMap {
             log_x: true,
             log_y: false,
             log_z: false,
+            outlines: vec![],
         }
     }
 }
@@ -180,6 +195,59 @@ impl Figure for HeatMap {
                 )
             })
         }))?;
+        let mut labelled = false;
+        for o in &self.outlines {
+            if o.cells.len() != nx * ny || !o.cells.iter().any(|&c| c) {
+                continue;
+            }
+            let inside = |ix: isize, iy: isize| {
+                ix >= 0
+                    && iy >= 0
+                    && (ix as usize) < nx
+                    && (iy as usize) < ny
+                    && o.cells[iy as usize * nx + ix as usize]
+            };
+            let mut edges = vec![];
+            for iy in 0..ny {
+                for ix in 0..nx {
+                    if !o.cells[iy * nx + ix] {
+                        continue;
+                    }
+                    let (i, j) = (ix as isize, iy as isize);
+                    let (x0, x1, y0, y1) = (xe[ix], xe[ix + 1], ye[iy], ye[iy + 1]);
+                    if !inside(i - 1, j) {
+                        edges.push(vec![(x0, y0), (x0, y1)]);
+                    }
+                    if !inside(i + 1, j) {
+                        edges.push(vec![(x1, y0), (x1, y1)]);
+                    }
+                    if !inside(i, j - 1) {
+                        edges.push(vec![(x0, y0), (x1, y0)]);
+                    }
+                    if !inside(i, j + 1) {
+                        edges.push(vec![(x0, y1), (x1, y1)]);
+                    }
+                }
+            }
+            let colour = RGBColor(o.rgb.0, o.rgb.1, o.rgb.2);
+            let style = colour.stroke_width(3);
+            chart
+                .draw_series(edges.into_iter().map(move |e| PathElement::new(e, style)))?
+                .label(o.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            labelled = true;
+        }
+        if labelled {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperLeft)
+                .margin(theme.margin / 2 + 2)
+                .legend_area_size(theme.line * 20)
+                .label_font(theme.font(theme.legend))
+                .draw()?;
+        }
         // Grid lines on top of the cells would hide them: axes and labels only.
         let spec = MeshSpec {
             x_label: &self.x_label,

@@ -47,7 +47,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 pub use bode::{bode, BodePlot, Series};
 pub use colormap::{series_color, viridis, viridis_rgb, PALETTE};
 pub use error::{DrawError, PlotError};
-pub use heatmap::{heatmap, HeatMap};
+pub use heatmap::{heatmap, HeatMap, Outline};
 pub use lines::{lines, scatter, LinePlot, ScatterPlot, XySeries};
 pub use output::{render_rgb, render_svg, save, Format, Output};
 

@@ -42,7 +42,8 @@ impl Calibration {
 /// Runs the calibration batch of `file` on `engine`.
 pub fn calibrate(engine: &dyn Engine, file: &SweepFile) -> Result<Calibration> {
     let n = file.len();
-    let k = n.min(VARIANTS).max(1);
+    let k = n.clamp(1, VARIANTS);
+    let n = n.max(k);
     // a contiguous window from the middle: neighbours share the road (a stepped sine's
     // frequency) as a run's blocks do
     let lo = (n - k) / 2;

@@ -96,7 +96,11 @@ pub fn write(
             let first = res.variants[pick[0]].spectra.as_ref().expect("picked");
             let f: Vec<f64> = first.freqs.iter().copied().filter(|&f| f > 0.0).collect();
             series.extend(analytic_series(&res.plans[pick[0]].car, *r, f));
-            let title = format!("{name}: {} / road displacement", r.name());
+            let title = format!(
+                "{name}: {} / road displacement{}",
+                r.name(),
+                chirp_note(res)
+            );
             record(plot::bode(
                 out(&format!("bode_{}", r.name())),
                 &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
@@ -141,7 +145,11 @@ pub fn write(
                 record(plot::heatmap(
                     out(&format!("map_h1_gain_{}", r.name())),
                     &HeatMap {
-                        title: format!("{name}: H1 gain of {} (chirp per level)", r.name()),
+                        title: format!(
+                            "{name}: H1 gain of {} (chirp per level){}",
+                            r.name(),
+                            chirp_note(res)
+                        ),
                         x: keep.iter().map(|&j| freqs[j]).collect(),
                         y: shown(&a.parameter, &a.values),
                         z,
@@ -152,6 +160,7 @@ pub fn write(
                         log_y: a.values.iter().all(|&v| v > 0.0)
                             && a.values[a.values.len() - 1] / a.values[0] > 20.0,
                         log_z: true,
+                        outlines: vec![],
                     },
                 )?);
             }
@@ -181,6 +190,7 @@ pub fn write(
                     log_x: log(&xa.values),
                     log_y: log(&ya.values),
                     log_z: true,
+                    outlines: contact_outlines(res),
                 },
             )?);
             let nx = xa.values.len();
@@ -290,6 +300,45 @@ pub fn write(
     }
     let _ = validation;
     Ok(written)
+}
+
+/// A design note for figures of a chirp whose parts overlap in time (the paper's three-part
+/// chirp: two parts drive the road at once, so a nonlinear model's FRF steps where one part
+/// ends, at 3 Hz; `docs/studies.md`). Empty otherwise.
+fn chirp_note(res: &SweepResults) -> &'static str {
+    let overlapping = res.plans.first().is_some_and(|p| match &p.excitation {
+        crate::excitation::Excitation::Chirp(c) => c.segments.iter().enumerate().any(|(i, a)| {
+            c.segments[i + 1..]
+                .iter()
+                .any(|b| a.start_time < b.end_time && b.start_time < a.end_time)
+        }),
+        _ => false,
+    });
+    if overlapping {
+        " [note: two chirp parts overlap in time]"
+    } else {
+        ""
+    }
+}
+
+/// The regions of a map's cells where the wheel lifted off or the bump stop was hit at any
+/// time of the variant's run (red and white outlines).
+fn contact_outlines(res: &SweepResults) -> Vec<plot::Outline> {
+    let mask = |f: &dyn Fn(&super::VariantMetrics) -> f64| -> Vec<bool> {
+        res.variants.iter().map(|v| f(v) > 0.0).collect()
+    };
+    vec![
+        plot::Outline {
+            label: "wheel lift-off".into(),
+            cells: mask(&|v| v.lift_off_fraction),
+            rgb: (230, 25, 25),
+        },
+        plot::Outline {
+            label: "bump-stop contact".into(),
+            cells: mask(&|v| v.bump_stop_fraction),
+            rgb: (255, 255, 255),
+        },
+    ]
 }
 
 /// The analytic FRF of `car`'s linear model for `r` at `f` (Hz), dashed; none when the car or

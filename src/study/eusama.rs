@@ -582,20 +582,35 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
         let (a0, a1) = (&file.axes[0], &file.axes[1]);
         // Variant index i0 * n1 + i1 is the heat map's row-major z[iy * nx + ix].
         let zt = eu.clone();
+        let shown = |p: &str, v: &[f64]| {
+            let s = crate::run::names::quantity(p).scale;
+            v.iter().map(|x| x * s).collect::<Vec<f64>>()
+        };
+        // the rating bands: below 20 % poor, 20-40 % fair (Rating::of)
+        let band = |label: &str, below: f64, rgb| plot::Outline {
+            label: label.into(),
+            cells: eu.iter().map(|&e| e < below).collect(),
+            rgb,
+        };
+        let outlines = vec![
+            band("EU < 40 % (fair or poor)", 40.0, (255, 255, 255)),
+            band("EU < 20 % (poor)", 20.0, (230, 25, 25)),
+        ];
         d.plot("eu_map", |out| {
             plot::heatmap(
                 out,
                 &HeatMap {
                     title: "EUSAMA index [%]".into(),
-                    x: a1.values.clone(),
-                    y: a0.values.clone(),
+                    x: shown(&a1.parameter, &a1.values),
+                    y: shown(&a0.parameter, &a0.values),
                     z: zt,
-                    x_label: a1.parameter.clone(),
-                    y_label: a0.parameter.clone(),
+                    x_label: crate::run::names::axis_label(&a1.parameter),
+                    y_label: crate::run::names::axis_label(&a0.parameter),
                     z_label: "EU [%]".into(),
                     log_x: false,
                     log_y: false,
                     log_z: false,
+                    outlines,
                 },
             )
         })?;

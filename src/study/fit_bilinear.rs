@@ -557,12 +557,13 @@ fn write(o: &FitBilinearOptions, s: &BilinearSearch) -> Result<()> {
                     x: xs.clone(),
                     y: ys.clone(),
                     z: z.clone(),
-                    x_label: "c_low [N s/m]".into(),
-                    y_label: "c_high [N s/m]".into(),
+                    x_label: crate::run::names::axis_label("damper.c_low"),
+                    y_label: crate::run::names::axis_label("damper.c_high"),
                     z_label: "Residual [dB]".into(),
                     log_x: false,
                     log_y: false,
                     log_z: true,
+                    outlines: vec![],
                 },
             )
         })?;

@@ -808,15 +808,24 @@ fn write(
                     out,
                     &HeatMap {
                         title: format!("{label}: {}", r.conditions[0].label),
-                        x: a1.values.clone(),
-                        y: a0.values.clone(),
+                        x: a1
+                            .values
+                            .iter()
+                            .map(|v| v * crate::run::names::quantity(&a1.parameter).scale)
+                            .collect(),
+                        y: a0
+                            .values
+                            .iter()
+                            .map(|v| v * crate::run::names::quantity(&a0.parameter).scale)
+                            .collect(),
                         z,
-                        x_label: a1.parameter.clone(),
-                        y_label: a0.parameter.clone(),
+                        x_label: crate::run::names::axis_label(&a1.parameter),
+                        y_label: crate::run::names::axis_label(&a0.parameter),
                         z_label: label.to_string(),
                         log_x: false,
                         log_y: false,
                         log_z: false,
+                        outlines: vec![],
                     },
                 )
             })?;
