@@ -411,3 +411,66 @@ fn nonlinear_chirp_histories_agree_between_engines() {
     // the bounds are 2x the linear ones
     chirp_parity(&default_vehicle(), 2e-5, 2e-5);
 }
+
+/// A random-phase multisine runs on every engine as the same harmonic sum the ISO 8608 road is:
+/// the FRF at its 19 lines (linear car, two realizations) from the f32 mirror and the GPU
+/// agree with the f64 block engine, and the f64 engine with the analytic FRF.
+#[test]
+fn multisine_lines_agree_between_engines() {
+    let text = format!(
+        r#"name = "multisine-parity"
+{}
+[excitation]
+kind = "multisine"
+amplitude = 0.005
+band = [1.0, 10.0]
+resolution = 0.5
+periods = 2
+transient_periods = 4
+realizations = 2
+
+[integration]
+dt = 0.00025
+output_rate = 250.0
+
+[outputs]
+responses = ["sprung_displacement", "suspension_deflection", "tire_force"]
+"#,
+        common::linear_car()
+    );
+    let file = SweepFile::parse("multisine", &text).unwrap();
+    let c = run::simulate_on(&CpuEngine::default(), &file, &common::quiet()).unwrap();
+    let v = run::validation::against_analytic(&c.plans, &c, None).unwrap();
+    assert_eq!(v.rows.len(), 2 * 19);
+    for a in &v.agreement {
+        assert!(
+            a.worst_gain_error < 1e-6,
+            "{}: {:e}",
+            a.response,
+            a.worst_gain_error
+        );
+    }
+    let worst = |g: &SweepResults| -> f64 {
+        let mut w = 0.0f64;
+        for (x, y) in g.variants.iter().zip(&c.variants) {
+            let (sx, sy) = (x.spectra.as_ref().unwrap(), y.spectra.as_ref().unwrap());
+            for k in 0..3 {
+                for j in 0..sx.freqs.len() {
+                    w = w.max((sx.h1[k][j] - sy.h1[k][j]).norm() / sy.h1[k][j].norm());
+                }
+            }
+        }
+        w
+    };
+    let m = run::simulate_on(&MirrorF32Engine, &file, &common::quiet()).unwrap();
+    let wm = worst(&m);
+    eprintln!("multisine lines: mirror vs f64 {wm:.2e}");
+    assert!(wm < 2e-5, "mirror vs f64: {wm:e}");
+    let Some(gpu) = gpu_support::engine() else {
+        return;
+    };
+    let g = run::simulate_on(gpu, &file, &common::quiet()).unwrap();
+    let wg = worst(&g);
+    eprintln!("multisine lines: gpu vs f64 {wg:.2e}");
+    assert!(wg < 2e-5, "gpu vs f64: {wg:e}");
+}

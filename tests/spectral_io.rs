@@ -588,6 +588,7 @@ fn estimate_refuses_a_used_out_and_overwrite_replaces_it() {
             "frequency.npy",
             "h1_gain_y.npy",
             "h1_phase_y.npy",
+            "h1_random_error_y.npy",
             "h2_gain_y.npy",
             "manifest.json"
         ],
