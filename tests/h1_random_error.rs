@@ -82,3 +82,37 @@ fn empirical_spread_of_h1_matches_the_reported_random_error() {
     assert!((0.75..=1.33).contains(&median), "median ratio {median}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The manifest of a Welch run reports the resolution bias at each resonance against the random
+/// error: the paper's chirp at 0.025 Hz Hann resolution (B_e = 0.0375 Hz) on the linear car,
+/// whose body mode (1.4 Hz, ζ 0.27) has a 0.78 Hz half-power band: bias -(0.0375/0.78)²/3.
+#[test]
+fn resolution_bias_at_the_resonances_is_reported() {
+    let file = frfsweep::sweep::SweepFile::load(std::path::Path::new(
+        "sweeps/paper-linear-validation.toml",
+    ))
+    .unwrap();
+    let text = file
+        .source
+        .text
+        .replace("time_scale = 1.0", "time_scale = 0.25");
+    let file = frfsweep::sweep::SweepFile::parse("quarter", &text).unwrap();
+    let opts = frfsweep::run::RunOptions {
+        quiet: true,
+        ..Default::default()
+    };
+    let res = frfsweep::run::simulate(&file, &opts).unwrap();
+    let b = frfsweep::run::error_bands::resolution_bias(&res).unwrap();
+    assert_eq!(b.len(), 2);
+    let body = &b[0];
+    let lin = frfsweep::analytic::LinearQuarterCar::from_car(&res.plans[0].car).unwrap();
+    let m = frfsweep::analytic::natural_modes(&lin)[0];
+    let want = -(0.0375f64 / (2.0 * m.damping_ratio * m.undamped_freq_hz)).powi(2) / 3.0;
+    eprintln!("{b:?}");
+    assert!((body.resolution_bias - want).abs() < 1e-6 * want.abs());
+    assert!(body.random_error.is_finite() && body.random_error >= 0.0);
+    assert_eq!(
+        body.bias_exceeds_random_error,
+        body.resolution_bias.abs() > body.random_error
+    );
+}

@@ -62,6 +62,30 @@ pub struct Design {
     pub notes: Vec<String>,
 }
 
+/// The car as a linear model: exact when it is linear (`true`), else linearised about static
+/// equilibrium (tangent spring stiffness at rest, damper slope at rest over ±1 mm/s).
+pub fn linearise(
+    car: &crate::model::QuarterCar,
+) -> std::result::Result<(LinearQuarterCar, bool), crate::model::ModelError> {
+    if let Some(l) = LinearQuarterCar::from_car(car) {
+        return Ok((l, true));
+    }
+    let eq = crate::model::equilibrium::solve_static(car)?;
+    let dv = 1e-3;
+    let slope = (car.damper.static_force(dv, 0.0) - car.damper.static_force(-dv, 0.0)) / (2.0 * dv);
+    Ok((
+        LinearQuarterCar {
+            sprung_mass: car.sprung_mass,
+            unsprung_mass: car.unsprung_mass,
+            spring_rate: eq.spring_stiffness,
+            damping: slope,
+            tire_stiffness: car.tire.stiffness,
+            tire_damping: car.tire.damping,
+        },
+        false,
+    ))
+}
+
 /// Designs the excitation for `file`.
 pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design> {
     let bad = |flag: &str, why: String| Error::Other(format!("--{flag}: {why}"));
@@ -75,26 +99,9 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
         ));
     }
     let plan = file.plan(0)?;
-    let car = &plan.car;
-    let exact = LinearQuarterCar::from_car(car);
-    let linear = match exact {
-        Some(l) => l,
-        None => {
-            let eq = crate::model::equilibrium::solve_static(car)
-                .map_err(|e| Error::Other(format!("{}: {e}", file.source.name)))?;
-            let dv = 1e-3;
-            let slope =
-                (car.damper.static_force(dv, 0.0) - car.damper.static_force(-dv, 0.0)) / (2.0 * dv);
-            LinearQuarterCar {
-                sprung_mass: car.sprung_mass,
-                unsprung_mass: car.unsprung_mass,
-                spring_rate: eq.spring_stiffness,
-                damping: slope,
-                tire_stiffness: car.tire.stiffness,
-                tire_damping: car.tire.damping,
-            }
-        }
-    };
+    let (linear, exact) =
+        linearise(&plan.car).map_err(|e| Error::Other(format!("{}: {e}", file.source.name)))?;
+    let exact = exact.then_some(linear);
     let modes = natural_modes(&linear);
     let fs = 1.0 / (plan.dt * plan.decimation as f64);
     if band.1 >= 0.5 * fs {

@@ -2,6 +2,7 @@
 //! metrics as it finishes, write the run directory.
 
 pub mod bla;
+pub mod error_bands;
 pub mod figures;
 pub mod progress;
 pub mod results;

@@ -497,6 +497,7 @@ pub fn write(
             "phase": "rad, response relative to road displacement, in (-pi, pi]",
             "tire_force": "dynamic part of the contact force, N; total = static load + dynamic, never negative with lift-off",
         },
+        "resolution_bias": super::error_bands::resolution_bias(res),
         "analytic_comparison": validation.map(|v| json!({
             "method": v.method,
             "band_hz": [v.band.0, v.band.1],
