@@ -3,6 +3,7 @@
 
 pub mod bla;
 pub mod calibrate;
+pub mod error_bands;
 pub mod figures;
 pub mod names;
 pub mod launch;
