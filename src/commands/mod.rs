@@ -30,6 +30,7 @@ pub fn parse_formats(names: &[String]) -> crate::Result<Vec<Format>> {
     Ok(f)
 }
 
+/// The figure formats among `names` (`png`, `svg`; anything else is not a figure format).
 pub fn plot_formats(names: &[String]) -> Vec<Format> {
     let mut f = Vec::new();
     if names.iter().any(|n| n == "png") {

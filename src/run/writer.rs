@@ -4,8 +4,8 @@
 use super::SweepResults;
 use crate::error::{Error, Result};
 use crate::observe::harmonic::Complex64;
-use crate::spectral::random_error;
 use crate::output::{mat, npy, write_csv, write_csv_typed, write_string};
+use crate::spectral::random_error;
 use crate::sweep::units::parameter_unit;
 use crate::sweep::SweepFile;
 use serde_json::json;
@@ -422,7 +422,11 @@ pub fn write(
     if let Some(b) = super::bla::of_run(file, res) {
         let mut bshape = b.shape.clone();
         let realization = safe(crate::sweep::build::REALIZATION_AXIS);
-        let mut bdims: Vec<String> = grid.iter().filter(|d| **d != realization).cloned().collect();
+        let mut bdims: Vec<String> = grid
+            .iter()
+            .filter(|d| **d != realization)
+            .cloned()
+            .collect();
         if bshape.is_empty() {
             bshape.push(1);
         }

@@ -125,10 +125,13 @@ pub struct MeasuredArgs {
 /// `fit linear`.
 #[derive(Debug, Clone, Args)]
 pub struct FitLinearArgs {
+    /// Flags every study shares.
     #[command(flatten)]
     pub common: CommonArgs,
+    /// The reference: one variant of the file, and its resonance bands.
     #[command(flatten)]
     pub reference: ReferenceArgs,
+    /// Measured time histories as the reference instead.
     #[command(flatten)]
     pub measured: MeasuredArgs,
     /// Coarse grid FROM,TO,STEP (N s/m).
@@ -182,12 +185,16 @@ pub struct BilinearSearchArgs {
 /// `fit bilinear`.
 #[derive(Debug, Clone, Args)]
 pub struct FitBilinearArgs {
+    /// Flags every study shares.
     #[command(flatten)]
     pub common: CommonArgs,
+    /// The reference: one variant of the file, and its resonance bands.
     #[command(flatten)]
     pub reference: ReferenceArgs,
+    /// Measured time histories as the reference instead.
     #[command(flatten)]
     pub measured: MeasuredArgs,
+    /// The bilinear search's flags.
     #[command(flatten)]
     pub search: BilinearSearchArgs,
 }
@@ -195,14 +202,17 @@ pub struct FitBilinearArgs {
 /// `ablate`.
 #[derive(Debug, Clone, Args)]
 pub struct AblateArgs {
+    /// Flags every study shares.
     #[command(flatten)]
     pub common: CommonArgs,
+    /// The reference: one variant of the file, and its resonance bands.
     #[command(flatten)]
     pub reference: ReferenceArgs,
     /// The bilinear damper to compare, `C_LOW,C_HIGH[,KNEE]` (N s/m, N s/m, m/s); without it the
     /// bilinear fit runs first.
     #[arg(long, value_delimiter = ',')]
     pub bilinear: Option<Vec<f64>>,
+    /// The bilinear search's flags.
     #[command(flatten)]
     pub search: BilinearSearchArgs,
 }
@@ -210,6 +220,7 @@ pub struct AblateArgs {
 /// `eusama`.
 #[derive(Debug, Clone, Args)]
 pub struct EusamaArgs {
+    /// Flags every study shares.
     #[command(flatten)]
     pub common: CommonArgs,
     /// Run down from 25 Hz (as a stand's motor does) instead of sweeping up.
@@ -241,6 +252,7 @@ pub enum HoldingArg {
 /// `optimize`.
 #[derive(Debug, Clone, Args)]
 pub struct OptimizeArgs {
+    /// Flags every study shares.
     #[command(flatten)]
     pub common: CommonArgs,
     /// ISO 8608 road class A..H (repeatable; default the file's).
