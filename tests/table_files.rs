@@ -250,3 +250,31 @@ fn a_changed_table_file_is_recorded_and_refused_on_resume() {
     let e = run::run(&g, &resume).expect_err("a changed table must not resume");
     assert!(e.to_string().contains("cannot resume"), "{e}");
 }
+
+#[test]
+fn a_run_with_set_keeps_its_table_files_in_the_manifest() {
+    // `run --set` (and Python's `set=`) derives the file from its resolved table: the numbers
+    // are the file's, and the manifest still names the file and its hash.
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "dyno.csv", &dyno_csv(&COMP_F));
+    let p = write(dir.path(), "file.toml", &sweep(FILE_DAMPER, INLINE_SPRING));
+    let base = SweepFile::load(&p).unwrap();
+    let f =
+        frfsweep::study::with_overrides(base.clone(), &["excitation.harmonics=2".into()]).unwrap();
+    assert_eq!(f.table_files.len(), 2);
+    assert_eq!(f.spec.damper, base.spec.damper);
+    let out = dir.path().join("run");
+    let opts = RunOptions {
+        out: Some(out.clone()),
+        ..common::quiet()
+    };
+    run::run(&f, &opts).unwrap();
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let tf = m["table_files"].as_array().unwrap();
+    assert_eq!(tf.len(), 2);
+    assert_eq!(tf[0]["file"], "dyno.csv");
+    let hash =
+        frfsweep::sweep::table_files::fnv1a(&std::fs::read(dir.path().join("dyno.csv")).unwrap());
+    assert_eq!(tf[0]["hash"], hash.as_str());
+}

@@ -105,7 +105,11 @@ pub fn derive(
     let mut t = base.table.clone();
     edit(&mut t)?;
     let text = toml::to_string(&t).map_err(|e| Error::Other(format!("{name}: {e}")))?;
-    SweepFile::parse(name, &text)
+    // The table files' numbers are inline in `base.table` by now; keep their names and hashes
+    // so that the derived file's manifest still says where its measured tables came from.
+    let mut file = SweepFile::parse(name, &text)?;
+    file.table_files = base.table_files.clone();
+    Ok(file)
 }
 
 /// `base` with the `--set` overrides applied (unchanged when there are none).
