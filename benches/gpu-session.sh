@@ -114,7 +114,9 @@ say() { echo "gpu-session [$(printf '%6.1f' "$(elapsed)") s] $*"; }
 DEVICES_RC=$?
 ADAPTERS=()
 while IFS= read -r line; do
-    case "$line" in ""|" "*|"no GPU adapter"*) ;; *) ADAPTERS+=("$line") ;; esac
+    # `devices` starts with the CPU and its instruction sets ("CPU ...", indented lines): not
+    # an adapter.
+    case "$line" in ""|" "*|"no GPU adapter"*|"CPU "*) ;; *) ADAPTERS+=("$line") ;; esac
 done <"$LOGS/devices.txt"
 HAVE_GPU=1
 if [ "$DEVICES_RC" -ne 0 ] || [ "${#ADAPTERS[@]}" -eq 0 ]; then
