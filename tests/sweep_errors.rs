@@ -666,3 +666,28 @@ fn a_run_where_every_variant_diverged_says_so() {
     );
     assert!(!e.contains("no finite data"), "{e}");
 }
+
+#[test]
+fn sequential_is_a_paper_chirp_key() {
+    // accepted on the paper chirp, where it runs the parts one after another
+    let chirp = "kind = \"paper-chirp\"\namplitude = 0.01\ntime_scale = 0.01\nsequential = true";
+    let text = linear_sweep(chirp, "");
+    let f = SweepFile::parse("ok.toml", &text).unwrap();
+    let job = f.plan(0).unwrap().job(false).unwrap();
+    match &job.excitation {
+        frfsweep::excitation::Excitation::Chirp(c) => {
+            let s = &c.segments;
+            assert_eq!(s.len(), 3);
+            assert!(s[0].end_time <= s[1].start_time && s[1].end_time <= s[2].start_time);
+            assert!((s[2].end_time - 5.8).abs() < 1e-12, "{}", s[2].end_time);
+        }
+        other => panic!("not a chirp: {other:?}"),
+    }
+    // refused on a stepped sine, naming the key and its line
+    let text = base().replace("frequency = 2.0", "frequency = 2.0\nsequential = true");
+    let e = err_at(&text, "sequential");
+    assert!(
+        e.contains("`excitation.sequential`") && e.contains("\"paper-chirp\""),
+        "{e}"
+    );
+}

@@ -121,6 +121,17 @@ impl CompositeChirp {
         }
     }
 
+    /// The paper's three parts one after another: 0-3 Hz over 0-300 s, 3-10 Hz over 300-440 s,
+    /// 10-35 Hz over 440-580 s (times scaled by `time_scale`), each with amplitude `amplitude`
+    /// (m). The same duration and frequencies as [`CompositeChirp::paper`], but never two
+    /// parts at once, so the road has one amplitude at every frequency.
+    pub fn paper_sequential(amplitude: f64, time_scale: f64) -> Self {
+        let mut c = Self::paper(amplitude, time_scale);
+        c.segments[1].end_time = 440.0 * time_scale;
+        c.segments[2].start_time = 440.0 * time_scale;
+        c
+    }
+
     /// The EUSAMA test excitation: 3 mm plate amplitude swept linearly between 0 and 25 Hz over
     /// `duration` (s), upward or (`run_down`) from 25 Hz down as a test stand's motor runs down.
     pub fn eusama(amplitude: f64, duration: f64, run_down: bool) -> Self {
@@ -184,6 +195,33 @@ mod tests {
         }
         assert_eq!(c.eval(0.5).z, 0.0);
         assert!(c.eval(1.0).z.abs() < 1e-15);
+    }
+
+    #[test]
+    fn sequential_paper_chirp_drives_one_part_at_a_time() {
+        let (a, scale) = (0.004, 0.5);
+        let p = CompositeChirp::paper(a, scale);
+        let q = CompositeChirp::paper_sequential(a, scale);
+        assert_eq!(q.duration(), p.duration());
+        assert_eq!(q.max_frequency(), p.max_frequency());
+        // exactly one part active at every time inside the chirp, and the road bounded by one
+        // part's amplitude (the paper's two parts reach 2a together)
+        let mut peak: f64 = 0.0;
+        for k in 1..58_000 {
+            let t = k as f64 * 0.01 * scale;
+            let active = q
+                .segments
+                .iter()
+                .filter(|s| s.start_time <= t && t < s.end_time)
+                .count();
+            assert_eq!(active, 1, "t = {t}");
+            peak = peak.max(q.eval(t).z.abs());
+        }
+        assert!(peak <= a * (1.0 + 1e-12), "{peak}");
+        assert!(peak > 0.99 * a, "{peak}");
+        // the parts meet in frequency: 3 Hz at 300 s, 10 Hz at 440 s (scaled)
+        assert!((q.segments[1].frequency_at(440.0 * scale - 1e-9) - 10.0).abs() < 1e-6);
+        assert!((q.segments[2].frequency_at(440.0 * scale) - 10.0).abs() < 1e-12);
     }
 
     #[test]

@@ -783,6 +783,7 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
                 &["chirp", "composite-chirp", "paper-chirp", "eusama"],
             ),
             ("time_scale", e.time_scale.is_some(), &["paper-chirp"]),
+            ("sequential", e.sequential.is_some(), &["paper-chirp"]),
             ("run_down", e.run_down.is_some(), &["eusama"]),
             ("class", e.class.is_some(), &["iso8608"]),
             ("speed", e.speed.is_some(), &["iso8608"]),
@@ -947,7 +948,11 @@ fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
         }
         ExcitationKind::PaperChirp => {
             let scale = c.positive("excitation.time_scale", e.time_scale.unwrap_or(1.0))?;
-            let chirp = CompositeChirp::paper(amplitude(None)?, scale);
+            let chirp = if e.sequential.unwrap_or(false) {
+                CompositeChirp::paper_sequential(amplitude(None)?, scale)
+            } else {
+                CompositeChirp::paper(amplitude(None)?, scale)
+            };
             let d = chirp.duration();
             (Excitation::Chirp(chirp), d + tail, measure_start, None)
         }

@@ -389,6 +389,13 @@ pub struct ExcitationSpec {
     /// Time scale of the paper's chirp (1 = 580 s), default 1.
     #[serde(default)]
     pub time_scale: Option<f64>,
+    /// Paper chirp: run its three parts one after another (0-3 Hz over 0-300 s, 3-10 Hz over
+    /// 300-440 s, 10-35 Hz over 440-580 s, times scaled by `time_scale`) instead of the
+    /// paper's 3-10 Hz and 10-35 Hz together over 300-580 s, so that one part drives the road
+    /// at a time: one input amplitude per frequency, no step in a nonlinear model's FRF at
+    /// 3 Hz. Default false (the paper's chirp).
+    #[serde(default)]
+    pub sequential: Option<bool>,
     /// EUSAMA: sweep down from 25 Hz instead of up, default false.
     #[serde(default)]
     pub run_down: Option<bool>,
