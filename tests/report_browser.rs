@@ -11,9 +11,11 @@
 //! Chromium is Debian's `chromium` (or `FRFSWEEP_CHROMIUM`). Without it the test skips and says
 //! why, unless `FRFSWEEP_REQUIRE_BROWSER=1` (set by `.ci/run`, which installs it): then it fails.
 
+mod common;
+
 use frfsweep::study::report;
 use frfsweep::sweep::SweepFile;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
 fn chromium() -> Option<PathBuf> {
@@ -51,18 +53,6 @@ window.addEventListener('load', function () {
 });
 </script>"#;
 
-fn short_linear(dir: &Path) -> PathBuf {
-    let text = std::fs::read_to_string("sweeps/paper-linear-validation.toml")
-        .unwrap()
-        .replace("time_scale = 1.0", "time_scale = 0.05")
-        .replace("tail = 20.0", "tail = 2.0")
-        .replace("resolution = 0.025", "resolution = 0.2")
-        .replace("dt = 0.00025", "dt = 0.001");
-    let p = dir.join("short.toml");
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
 #[test]
 fn report_html_renders_in_headless_chromium_with_nothing_outside_it() {
     let Some(browser) = chromium() else {
@@ -73,7 +63,7 @@ fn report_html_renders_in_headless_chromium_with_nothing_outside_it() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let file = SweepFile::load(&short_linear(dir.path())).unwrap();
+    let file = SweepFile::load(&common::short_linear(dir.path())).unwrap();
     let run_dir = dir.path().join("run");
     frfsweep::run::run(
         &file,

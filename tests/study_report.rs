@@ -1,6 +1,8 @@
 //! `frfsweep report` on a run and on a study directory, and the study subcommands' flags as
 //! the binary will parse them (`StudyCommand` flattened into a command enum).
 
+mod common;
+
 use clap::Parser;
 use frfsweep::study::cli::{dispatch, StudyCommand};
 use frfsweep::study::report;
@@ -18,22 +20,10 @@ fn parse(args: &[&str]) -> Result<StudyCommand, clap::Error> {
     Cli::try_parse_from(v).map(|c| c.command)
 }
 
-fn short_linear(dir: &std::path::Path) -> std::path::PathBuf {
-    let text = std::fs::read_to_string("sweeps/paper-linear-validation.toml")
-        .unwrap()
-        .replace("time_scale = 1.0", "time_scale = 0.05")
-        .replace("tail = 20.0", "tail = 2.0")
-        .replace("resolution = 0.025", "resolution = 0.2")
-        .replace("dt = 0.00025", "dt = 0.001");
-    let p = dir.join("short.toml");
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
 #[test]
 fn report_of_a_run_directory() {
     let dir = tempfile::tempdir().unwrap();
-    let file = SweepFile::load(&short_linear(dir.path())).unwrap();
+    let file = SweepFile::load(&common::short_linear(dir.path())).unwrap();
     let run_dir = dir.path().join("run");
     frfsweep::run::run(
         &file,
@@ -93,7 +83,7 @@ fn report_of_a_run_directory() {
 #[test]
 fn study_commands_run_from_their_flags_and_report() {
     let dir = tempfile::tempdir().unwrap();
-    let file = short_linear(dir.path());
+    let file = common::short_linear(dir.path());
     let out = dir.path().join("fit");
     let f = file.to_str().unwrap();
     let o = out.to_str().unwrap();

@@ -215,6 +215,19 @@ fn malformed_table_files_name_file_column_and_row() {
     );
 }
 
+/// The manifest of the run in `out` lists the two table files (the damper's branches), the
+/// first `dyno.csv` in `dir` with its FNV-1a hash; returns the manifest.
+fn manifest_names_the_table_files(out: &Path, dir: &Path) -> serde_json::Value {
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let tf = m["table_files"].as_array().unwrap();
+    assert_eq!(tf.len(), 2);
+    assert_eq!(tf[0]["file"], "dyno.csv");
+    let hash = frfsweep::sweep::table_files::fnv1a(&std::fs::read(dir.join("dyno.csv")).unwrap());
+    assert_eq!(tf[0]["hash"], hash.as_str());
+    m
+}
+
 #[test]
 fn a_changed_table_file_is_recorded_and_refused_on_resume() {
     let dir = tempfile::tempdir().unwrap();
@@ -227,14 +240,7 @@ fn a_changed_table_file_is_recorded_and_refused_on_resume() {
         ..common::quiet()
     };
     run::run(&f, &opts).unwrap();
-    let m: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
-    let tf = m["table_files"].as_array().unwrap();
-    assert_eq!(tf.len(), 2);
-    assert_eq!(tf[0]["file"], "dyno.csv");
-    let hash =
-        frfsweep::sweep::table_files::fnv1a(&std::fs::read(dir.path().join("dyno.csv")).unwrap());
-    assert_eq!(tf[0]["hash"], hash.as_str());
+    let m = manifest_names_the_table_files(&out, dir.path());
     assert_eq!(m["spec_hash"], f.spec_hash().as_str());
     // The same file resumes (nothing to do); a changed table does not.
     let resume = RunOptions {
@@ -269,12 +275,5 @@ fn a_run_with_set_keeps_its_table_files_in_the_manifest() {
         ..common::quiet()
     };
     run::run(&f, &opts).unwrap();
-    let m: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
-    let tf = m["table_files"].as_array().unwrap();
-    assert_eq!(tf.len(), 2);
-    assert_eq!(tf[0]["file"], "dyno.csv");
-    let hash =
-        frfsweep::sweep::table_files::fnv1a(&std::fs::read(dir.path().join("dyno.csv")).unwrap());
-    assert_eq!(tf[0]["hash"], hash.as_str());
+    manifest_names_the_table_files(&out, dir.path());
 }

@@ -72,3 +72,17 @@ pub fn quiet() -> frfsweep::run::RunOptions {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+/// `sweeps/paper-linear-validation.toml` cut short for tests (a twentieth of the chirp, 2 s
+/// tail, 0.2 Hz resolution, 1 ms step), written to `dir/short.toml`.
+pub fn short_linear(dir: &std::path::Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string("sweeps/paper-linear-validation.toml")
+        .unwrap()
+        .replace("time_scale = 1.0", "time_scale = 0.05")
+        .replace("tail = 20.0", "tail = 2.0")
+        .replace("resolution = 0.025", "resolution = 0.2")
+        .replace("dt = 0.00025", "dt = 0.001");
+    let p = dir.join("short.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
