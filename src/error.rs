@@ -95,6 +95,10 @@ pub enum Error {
         /// Batches of this run (or shard).
         total: usize,
     },
+    /// The batch in flight was abandoned ([`crate::engine::progress::abandon`]): its results
+    /// are partial and never written. The runner turns this into [`Error::Interrupted`].
+    #[error("the batch in flight was abandoned (interrupted)")]
+    Abandoned,
     /// The GPU engine: no adapter, a lost device, a failed map, a truncated dispatch, or a
     /// feature the shader does not support (the message says which).
     #[error("GPU: {0}")]

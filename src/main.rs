@@ -238,18 +238,25 @@ fn parse_shard(s: &str) -> std::result::Result<(usize, usize), String> {
     Ok((i, n))
 }
 
-/// First Ctrl-C: finish and record the batch in flight, then stop (resumable). Second: abandon it.
+/// First Ctrl-C: finish and record the batch in flight, then stop (resumable). Second: abandon
+/// the batch in flight at the engine's next progress point (finished batches are kept). Third:
+/// exit at once.
 fn install_ctrl_c() {
     let _ = ctrlc::set_handler(|| {
-        static PRESSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
-        if PRESSED.swap(true, std::sync::atomic::Ordering::SeqCst) {
-            eprintln!(
-                "\nabandoning the batch in flight (finished batches are kept; --resume continues)"
-            );
-            std::process::exit(130);
+        static PRESSED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        match PRESSED.fetch_add(1, std::sync::atomic::Ordering::SeqCst) {
+            0 => {
+                eprintln!("\nstopping after the batch in flight (Ctrl-C again to abandon it)");
+                frfsweep::run::request_stop();
+            }
+            1 => {
+                eprintln!(
+                    "\nabandoning the batch in flight (finished batches are kept; --resume continues)"
+                );
+                frfsweep::run::request_abandon();
+            }
+            _ => std::process::exit(130),
         }
-        eprintln!("\nstopping after the batch in flight (Ctrl-C again to abandon it)");
-        frfsweep::run::request_stop();
     });
 }
 

@@ -194,6 +194,8 @@ impl Engine for FallbackEngine {
         if self.fallback_reason().is_none() {
             match self.gpu.run(jobs) {
                 Ok(r) => return Ok(r),
+                // abandoned (Ctrl-C), not failed: no fallback
+                Err(crate::Error::Abandoned) => return Err(crate::Error::Abandoned),
                 Err(e) => {
                     eprintln!(
                         "engine: {} failed ({e}); this and later batches run on {}",

@@ -126,27 +126,41 @@ class Result(Mapping):
         """The reported responses: dicts of ``name``, ``unit`` and ``frf_unit``."""
         return list(self.manifest.get("responses", []))
 
+    def axis_dim(self, axis: "Axis") -> str:
+        """The dimension name an axis's values lie along: its own name for a grid axis, the
+        shared ``sample`` dimension for sampled axes (Latin hypercube, random, list), as the
+        manifest gives for the axis's ``axis_*`` array."""
+        dims = self.dims(f"axis_{axis.name}")
+        if dims is not None and len(dims) == 1:
+            return dims[0]
+        return axis.name if axis.kind == "grid" else "sample"
+
     def to_xarray(self):
-        """An ``xarray.Dataset``: every array with named dims (the axes' names, ``frequency``,
-        ``bin``), axis coordinates, and ``units`` in each variable's attrs. Needs xarray."""
+        """An ``xarray.Dataset``: every array with named dims (the axes' names, ``sample`` for
+        sampled axes, ``frequency``, ``line``, ``bin``), coordinates for every axis (a sampled
+        axis is a coordinate along ``sample``, one per parameter), ``frequency`` (Hz, the Welch
+        or stepped-sine frequencies) and ``line_frequency`` (Hz, the multisine's excited lines),
+        and ``units`` in each variable's attrs. Needs xarray."""
         try:
             import xarray as xr
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("Result.to_xarray() needs xarray: pip install xarray") from e
         coords: dict = {}
-        grid = self.is_grid
         for a in self.axes:
-            if grid:
-                coords[a.name] = xr.Variable(
-                    a.name, a.values, attrs={"units": a.unit or "", "parameter": a.parameter}
-                )
+            dim = self.axis_dim(a)
+            attrs = {"units": a.unit or "", "parameter": a.parameter, "kind": a.kind}
+            coords[a.name] = xr.Variable(dim, a.values, attrs=attrs)
         if "frf_frequency" in self._arrays:
             coords["frequency"] = xr.Variable(
                 "frequency", self._arrays["frf_frequency"], attrs={"units": "Hz"}
             )
+        if "bla_frequency" in self._arrays:
+            coords["line_frequency"] = xr.Variable(
+                "line", self._arrays["bla_frequency"], attrs={"units": "Hz"}
+            )
         data_vars = {}
         for name, arr in self._arrays.items():
-            if name.startswith("axis_") or name == "frf_frequency":
+            if name.startswith("axis_") or name in ("frf_frequency", "bla_frequency"):
                 continue
             dims = self.dims(name)
             if dims is None or len(dims) != arr.ndim:
@@ -279,8 +293,9 @@ def run(
     ``progress``: a callable ``f(done, total)`` (variants, called after each batch), ``True`` for a
     tqdm bar, or ``None`` (a tqdm bar when ``quiet`` is false and tqdm is installed).
 
-    Ctrl-C (``KeyboardInterrupt``) stops the run after the batch in flight, as the CLI's first
-    Ctrl-C does: finished batches are kept and ``resume=True`` continues. A library error is
+    Ctrl-C (``KeyboardInterrupt``) abandons the batch in flight at the engine's next progress
+    point, as the CLI's second Ctrl-C does: finished batches are kept, the partial batch is never
+    written, and ``resume=True`` continues. A library error is
     raised as :class:`FrfsweepError` with the CLI's message.
     """
     source, is_text = _source(path_or_toml)

@@ -3,8 +3,9 @@
 //! (`python/frfsweep/__init__.py`) gives them their keyword arguments and result objects.
 //!
 //! - [`run`]: a sweep file run into a run directory, as `frfsweep run`, the GIL released while
-//!   it integrates; Ctrl-C (a pending `KeyboardInterrupt`) stops it after the batch in flight
-//!   through the CLI's own path ([`frfsweep::run::request_stop`]).
+//!   it integrates; Ctrl-C (a pending `KeyboardInterrupt`) abandons the batch in flight at the
+//!   engine's next progress point and keeps the finished batches, so `resume=True` continues
+//!   ([`frfsweep::run::request_abandon`], what a second Ctrl-C does in the CLI).
 //! - [`estimate`]: H1, H2 and coherence of arrays (scipy's Welch semantics).
 //! - [`analytic`]: the analytic FRF of a sweep file's car (exact or linearised).
 
@@ -118,7 +119,7 @@ fn run<'py>(
             let news = latest.lock().unwrap_or_else(|p| p.into_inner()).take();
             if let (Some((done, total)), Some(cb), None) = (news, &progress, &callback_error) {
                 if let Err(e) = cb.call1((done, total)) {
-                    frfsweep::run::request_stop();
+                    frfsweep::run::request_abandon();
                     // Ctrl-C while the callback ran (its handler raised there) stops the run as
                     // Ctrl-C does; any other exception of the callback is raised as it is.
                     if e.is_instance_of::<PyKeyboardInterrupt>(py) {
@@ -130,7 +131,7 @@ fn run<'py>(
             }
             if interrupted.is_none() {
                 if let Err(e) = py.check_signals() {
-                    frfsweep::run::request_stop();
+                    frfsweep::run::request_abandon();
                     interrupted = Some(e);
                 }
             }

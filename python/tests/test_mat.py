@@ -72,3 +72,29 @@ def test_estimate_reads_mat_inputs_as_csv(tmp_path, compress, frfsweep_cli):
         outs[ext] = out
     for f in ["frequency.npy", "h1_gain_accel.npy", "h1_phase_accel.npy", "coherence_accel.npy"]:
         assert np.load(outs["mat"] / f).tobytes() == np.load(outs["csv"] / f).tobytes(), f
+
+
+def test_estimate_names_the_int32_limit_of_mat_inputs(tmp_path, frfsweep_cli):
+    """matfile 0.5 cannot parse int32 variables (int16 and single it reads): the error names
+    the file and says how to save it instead, and nothing is written."""
+    x = (np.random.default_rng(5).standard_normal(2000) * 1000).astype(np.int32)
+    sio.savemat(tmp_path / "counts.mat", {"road": x[:, None], "accel": x[:, None]})
+    out = tmp_path / "est"
+    p = subprocess.run(
+        [str(frfsweep_cli), "estimate", "--input", str(tmp_path / "counts.mat"),
+         "--input-column", "road", "--output-column", "accel", "--fs", "100",
+         "--segment-length", "256", "--formats", "none", "--out", str(out)],
+        capture_output=True, text=True,
+    )
+    assert p.returncode != 0
+    assert "counts.mat" in p.stderr and "int32" in p.stderr and "double(x)" in p.stderr, p.stderr
+    assert not (out / "manifest.json").exists()
+    # the same counts as int16 are read
+    sio.savemat(tmp_path / "c16.mat", {"road": x[:, None].astype(np.int16),
+                                        "accel": x[:, None].astype(np.int16)})
+    subprocess.run(
+        [str(frfsweep_cli), "estimate", "--input", str(tmp_path / "c16.mat"),
+         "--input-column", "road", "--output-column", "accel", "--fs", "100",
+         "--segment-length", "256", "--formats", "none", "--out", str(tmp_path / "e16")],
+        check=True, capture_output=True,
+    )

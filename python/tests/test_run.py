@@ -109,6 +109,60 @@ def test_to_xarray(py_run):
     np.testing.assert_array_equal(v.values, r["gain_tire_force"])
 
 
+def test_to_xarray_sampled_axes_and_lines(cli_run):
+    """Sampled axes become coordinates along ``sample``; multisine lines get their frequency."""
+    pytest.importorskip("xarray", reason="xarray is not installed: to_xarray() is untested")
+    lhs = frfsweep.load(cli_run(ROOT / "sweeps" / "damper-design-lhs.toml"))
+    assert not lhs.is_grid
+    ds = lhs.to_xarray()
+    assert ds["rms_sprung_acceleration"].dims == ("sample",)
+    for a in lhs.axes:
+        c = ds.coords[a.name]
+        assert c.dims == ("sample",), a.name
+        np.testing.assert_array_equal(c.values, a.values)
+        assert c.attrs["units"] == (a.unit or "") and c.attrs["kind"] == a.kind
+    # one sample picked by its parameters, as an engineer would select it
+    i = int(np.argmax(lhs.axes[0].values))
+    sel = ds.isel(sample=i)
+    assert float(sel[lhs.axes[0].name]) == lhs.axes[0].values.max()
+    assert float(sel["rms_sprung_acceleration"]) == lhs["rms_sprung_acceleration"][i]
+
+    bla = frfsweep.load(cli_run(ROOT / "sweeps" / "multisine-bla-map.toml"))
+    ds = bla.to_xarray()
+    v = ds["bla_gain_tire_force"]
+    assert v.dims == ("excitation_amplitude", "line")
+    np.testing.assert_array_equal(ds["line_frequency"].values, bla["bla_frequency"])
+    assert ds["line_frequency"].attrs["units"] == "Hz"
+    np.testing.assert_array_equal(ds["excitation_amplitude"].values, bla.axes[0].values)
+
+
+def test_ctrl_c_abandons_the_batch_in_flight(tmp_path):
+    """One long batch (the nonlinear bench map with a 125 s fit window: about 20 s on two
+    cores): Ctrl-C 0.3 s in stops it inside the batch, keeps no partial result and leaves a
+    resumable directory. Before, the batch ran to its end and the run finished."""
+    import signal
+    import threading
+
+    out = tmp_path / "run"
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt, match="0 of 1 batches") as e:
+            frfsweep.run(
+                str(ROOT / "sweeps" / "bench-nonlinear-map.toml"),
+                out=out,
+                engine="cpu",
+                batch_size=4096,
+                set={"excitation.measure_time": 125.0},
+            )
+    finally:
+        timer.cancel()
+    assert "--resume" in str(e.value)
+    assert not (out / "manifest.json").exists()
+    assert json.loads((out / "progress.json").read_text())["finished"] == []
+    assert not list(out.glob("batches/*")), list(out.glob("batches/*"))
+
+
 def test_ctrl_c_stops_after_the_batch_in_flight_and_resume_finishes(tmp_path, cli_run):
     import signal
 

@@ -58,7 +58,13 @@ impl super::Engine for CpuEngine {
 
     /// Runs a batch of variants in parallel; results are in the order of `jobs`.
     fn run(&self, jobs: &[Job]) -> crate::Result<Vec<VariantResult>> {
-        Ok(jobs.par_iter().map(|j| self.run_one(j)).collect())
+        // an abandoned batch stops before its next variant (its results are discarded)
+        jobs.par_iter()
+            .map(|j| match super::progress::abandoning() {
+                true => Err(crate::Error::Abandoned),
+                false => Ok(self.run_one(j)),
+            })
+            .collect()
     }
 }
 

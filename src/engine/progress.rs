@@ -7,12 +7,33 @@
 //! ([`expect`]), so a reporter knows the fraction done as `done steps / expected steps`.
 //! Relaxed atomics: a reader may see a count a few chunks old, never a torn one.
 
-use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering::Relaxed};
 
 static STEPS_DONE: AtomicU64 = AtomicU64::new(0);
 static VARIANTS_DONE: AtomicU64 = AtomicU64::new(0);
 static STEPS_EXPECTED: AtomicU64 = AtomicU64::new(0);
 static VARIANTS_EXPECTED: AtomicU64 = AtomicU64::new(0);
+static ABANDON: AtomicBool = AtomicBool::new(false);
+
+/// Asks the engines to abandon the batch in flight: each stops at its next progress point (the
+/// block engine after its current checked chunk, the scalar engines before their next variant,
+/// the GPU before its next dispatch) and the runner discards the batch
+/// ([`crate::Error::Interrupted`]). What a second Ctrl-C, or Ctrl-C in Python, does.
+pub fn abandon() {
+    ABANDON.store(true, Relaxed);
+}
+
+/// Whether [`abandon`] was asked since the last [`clear_abandon`]: an engine that sees `true`
+/// may stop early and return partial results, which the runner never writes.
+#[inline]
+pub fn abandoning() -> bool {
+    ABANDON.load(Relaxed)
+}
+
+/// Clears [`abandon`]: the runner does so when a run starts.
+pub fn clear_abandon() {
+    ABANDON.store(false, Relaxed);
+}
 
 /// `steps` more variant-steps (RK4 steps summed over variants) integrated.
 #[inline]

@@ -586,6 +586,10 @@ impl GpuEngine {
             if last {
                 break;
             }
+            // an abandoned batch submits no further dispatch (its results are discarded)
+            if crate::engine::progress::abandoning() {
+                break;
+            }
         }
         while let Some(p) = pending.pop_front() {
             process(&mut accs, p)?;

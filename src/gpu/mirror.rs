@@ -578,6 +578,10 @@ impl crate::engine::Engine for MirrorF32Engine {
         jobs.par_iter()
             .enumerate()
             .map(|(i, j)| {
+                // an abandoned batch stops before its next variant (its results are discarded)
+                if crate::engine::progress::abandoning() {
+                    return Err(crate::Error::Abandoned);
+                }
                 let r = simulate(&batch, i, j);
                 crate::engine::progress::stepped(j.steps);
                 crate::engine::progress::finished(1);

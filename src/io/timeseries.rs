@@ -451,8 +451,13 @@ pub fn load_mat(path: impl AsRef<Path>) -> Result<TimeSeries, TimeseriesError> {
             "a v7.3 (HDF5) MAT-file; save it with `save(..., '-v7')`".into(),
         ));
     }
-    let m = matfile::MatFile::parse(&bytes[..])
-        .map_err(|e| mat_err(format!("not a Level 5 MAT-file ({e:?})")))?;
+    let m = matfile::MatFile::parse(&bytes[..]).map_err(|e| {
+        mat_err(format!(
+            "not readable as a Level 5 MAT-file ({e:?}); the matfile crate (0.5) cannot \
+                 parse int32 variables: save the columns as double (`x = double(x)` in MATLAB, \
+                 `x.astype(float)` in numpy)"
+        ))
+    })?;
     let mut names = Vec::new();
     let mut columns = Vec::new();
     for a in m.arrays() {

@@ -194,11 +194,20 @@ pub fn simulate_planned(
 }
 
 /// Set by [`request_stop`]: the runner finishes the batch in flight, records it, and stops.
+/// ([`request_abandon`] stops the batch in flight too.)
 static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Asks a running sweep to stop after the batch in flight (what Ctrl-C does).
 pub fn request_stop() {
     STOP.store(true, Ordering::SeqCst);
+}
+
+/// Asks a running sweep to stop now: the batch in flight is abandoned at the engines' next
+/// progress point and not written; finished batches are kept, so `--resume` continues (what a
+/// second Ctrl-C, or Ctrl-C in Python, does).
+pub fn request_abandon() {
+    request_stop();
+    crate::engine::progress::abandon();
 }
 
 /// The row layout and Welch band frequencies of a file's variants.
@@ -355,6 +364,7 @@ pub fn run_on_observed(
     };
     let device_at_start = engine.device_seconds();
     STOP.store(false, Ordering::SeqCst);
+    crate::engine::progress::clear_abandon();
     on_batch(done_variants, total_variants);
     for (k, range) in todo.iter().enumerate() {
         if STOP.load(Ordering::SeqCst) {
@@ -367,7 +377,17 @@ pub fn run_on_observed(
         }
         let t = Instant::now();
         bar.begin_batch(done_variants);
-        let metrics = run_batch(engine, file, range.clone(), &record, &mut roads)?;
+        let metrics = match run_batch(engine, file, range.clone(), &record, &mut roads) {
+            Err(Error::Abandoned) => {
+                bar.finish();
+                return Err(Error::Interrupted {
+                    dir: dir.clone(),
+                    done: progress.finished.len(),
+                    total: progress.finished.len() + todo.len() - k,
+                });
+            }
+            other => other?,
+        };
         let seconds = t.elapsed().as_secs_f64();
         // After the batch: an engine that falls back says so in its name from then on.
         let name = engine.name();
@@ -571,8 +591,12 @@ fn integrate(
         .zip(range)
         .map(|(p, i)| p.job(record.contains(&i)))
         .collect::<Result<_>>()?;
-    Ok(engine
-        .run(&jobs)?
+    let results = engine.run(&jobs);
+    // an abandoned batch's results are partial (the engines stop early): never use them
+    if crate::engine::progress::abandoning() {
+        return Err(Error::Abandoned);
+    }
+    Ok(results?
         .into_par_iter()
         .map(|r| VariantMetrics::from_result(r, &responses, &keep))
         .collect())

@@ -506,7 +506,8 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
         let now: u64 = idx.iter().map(|&i| jobs[i].steps.min(n)).sum();
         super::progress::stepped(now - reported);
         reported = now;
-        if !ln.alive.iter().any(|&a| a) {
+        // every lane diverged, or the batch is abandoned (its results are discarded)
+        if !ln.alive.iter().any(|&a| a) || super::progress::abandoning() {
             break;
         }
     }
