@@ -433,8 +433,15 @@ mod tests {
             .collect();
         assert_eq!(uses, vec!["$features"], "{uses:?}");
         let kernel = include_str!("kernel.rs");
-        let lanes = include_str!("lanes.rs");
-        for (name, text) in [("kernel.rs", kernel), ("lanes.rs", lanes)] {
+        let files = [
+            ("kernel.rs", kernel),
+            ("lanes/mod.rs", include_str!("lanes/mod.rs")),
+            ("lanes/portable.rs", include_str!("lanes/portable.rs")),
+            ("lanes/x86/mod.rs", include_str!("lanes/x86/mod.rs")),
+            ("lanes/x86/avx512.rs", include_str!("lanes/x86/avx512.rs")),
+            ("lanes/x86/avx2.rs", include_str!("lanes/x86/avx2.rs")),
+        ];
+        for (name, text) in files {
             assert!(!text.contains(attr), "{name} enables features of its own");
         }
     }
