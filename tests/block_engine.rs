@@ -7,6 +7,7 @@ use frfsweep::observe::Observers;
 use frfsweep::sweep::SweepFile;
 
 mod common;
+use common::ReplaceOnce;
 
 /// The bilinear quarter car of the benchmark map; `tail` sets excitation, integration, axes.
 fn bilinear(tire: &str, tail: &str) -> String {
@@ -146,7 +147,7 @@ log_range = { from = 0.7, to = 25.0, steps = 21 }
         "stiffness = 200000.0\ndamping = 35.0\nlift_off = false",
         &format!("{SINE_TAIL}{axes}"),
     )
-    .replace(
+    .replace_once(
         common::BILINEAR_DAMPER,
         "kind = \"linear\"\ncoefficient = 1500.0",
     );
@@ -249,11 +250,11 @@ fn damper_table_of_distinct_slopes_agrees_with_the_scalar_engine() {
     // points changes the slope: 11 hinges, which AVX-512 f64 blocks evaluate as 12 segments by
     // a binary search of table look-ups, the other instruction sets as a hinge sum
     let car = nonlinear("")
-        .replace(
+        .replace_once(
             "force = [115.0, 230.0, 460.0, 578.0, 814.0, 1404.0]",
             "force = [120.0, 225.0, 430.0, 560.0, 800.0, 1390.0]",
         )
-        .replace(
+        .replace_once(
             "force = [165.0, 330.0, 660.0, 830.0, 1170.0, 2020.0]",
             "force = [170.0, 325.0, 620.0, 805.0, 1150.0, 2000.0]",
         );

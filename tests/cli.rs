@@ -1,5 +1,8 @@
 //! The binary as a user runs it: exit codes, messages, files.
 
+mod common;
+use common::ReplaceOnce;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -31,7 +34,8 @@ fn check_reports_the_default_without_running_it() {
 fn a_bad_file_fails_with_one_line_naming_field_and_line() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("bad.toml");
-    let text = frfsweep::sweep::DEFAULT_SWEEP.replace("sprung_mass = 300.0", "sprung_mass = 0.0");
+    let text =
+        frfsweep::sweep::DEFAULT_SWEEP.replace_once("sprung_mass = 300.0", "sprung_mass = 0.0");
     std::fs::write(&p, &text).unwrap();
     let (ok, _, stderr) = frfsweep(&[
         "run",
@@ -62,8 +66,8 @@ fn run_writes_a_complete_directory_listed_in_its_manifest() {
     std::fs::write(
         &sweep,
         frfsweep::sweep::DEFAULT_SWEEP
-            .replace("steps = 6 }", "steps = 2 }")
-            .replace("steps = 40 }", "steps = 3 }"),
+            .replace_once("steps = 6 }", "steps = 2 }")
+            .replace_once("steps = 40 }", "steps = 3 }"),
     )
     .unwrap();
     let out = dir.path().join("run");

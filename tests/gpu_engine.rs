@@ -2,6 +2,7 @@
 //! every model option and excitation against the CPU mirror, unsupported input, engine selection.
 
 mod common;
+use common::ReplaceOnce;
 mod gpu_support;
 
 use frfsweep::engine::{CpuEngine, Engine, Job, Precision, VariantResult};
@@ -28,12 +29,12 @@ fn jobs(text: &str, record: &[usize]) -> Vec<Job> {
 /// The default sweep, `amps × freqs`, settling 2 s and fitting 2 s.
 fn default_small(amps: usize, freqs: usize) -> String {
     frfsweep::sweep::DEFAULT_SWEEP
-        .replace("steps = 6 }", &format!("steps = {amps} }}"))
-        .replace("steps = 40 }", &format!("steps = {freqs} }}"))
-        .replace("settle_cycles = 20", "settle_cycles = 2")
-        .replace("settle_time = 8.0", "settle_time = 2.0")
-        .replace("measure_cycles = 10", "measure_cycles = 2")
-        .replace("from = 0.5, to = 25.0", "from = 2.0, to = 25.0")
+        .replace_once("steps = 6 }", &format!("steps = {amps} }}"))
+        .replace_once("steps = 40 }", &format!("steps = {freqs} }}"))
+        .replace_once("settle_cycles = 20", "settle_cycles = 2")
+        .replace_once("settle_time = 8.0", "settle_time = 2.0")
+        .replace_once("measure_cycles = 10", "measure_cycles = 2")
+        .replace_once("from = 0.5, to = 25.0", "from = 2.0, to = 25.0")
 }
 
 fn same(a: &[VariantResult], b: &[VariantResult]) {
@@ -179,16 +180,16 @@ fn against_mirror(text: &str, tol_mirror: f64, tol_f64: f64) {
 #[test]
 fn iso8608_road_as_a_sum_of_harmonics() {
     let text = frfsweep::sweep::DEFAULT_SWEEP
-        .replace(
+        .replace_once(
             r#"kind = "stepped-sine"          # one sine per variant: settle, then fit the harmonics"#,
             "kind = \"iso8608\"\nclass = \"C\"\nspeed = 20.0\nduration = 4.0\nroad_harmonics = 60\nmeasure_start = 1.0",
         )
-        .replace("amplitude = 0.01               # m (swept below)\n", "")
-        .replace("frequency = 1.0                # Hz (swept below)\n", "")
-        .replace("settle_cycles = 20             # periods before measuring ...\n", "")
-        .replace("settle_time = 8.0              # s ... and at least this long (the body mode's transient decays)\n", "")
-        .replace("measure_cycles = 10            # periods fitted\n", "")
-        .replace("harmonics = 5                  # harmonics fitted (THD uses 2..5)\n", "");
+        .replace_once("amplitude = 0.01               # m (swept below)\n", "")
+        .replace_once("frequency = 1.0                # Hz (swept below)\n", "")
+        .replace_once("settle_cycles = 20             # periods before measuring ...\n", "")
+        .replace_once("settle_time = 8.0              # s ... and at least this long (the body mode's transient decays)\n", "")
+        .replace_once("measure_cycles = 10            # periods fitted\n", "")
+        .replace_once("harmonics = 5                  # harmonics fitted (THD uses 2..5)\n", "");
     let a = text.find("[[axis]]").unwrap();
     let b = text.find("[outputs]").unwrap();
     let text = format!(
@@ -345,8 +346,8 @@ fn iso_road(harmonics: &[usize]) -> String {
         values.join(", "),
         &text[outputs..]
     )
-    .replace("duration = 60.0", "duration = 0.5")
-    .replace("measure_start = 5.0", "measure_start = 0.1");
+    .replace_once("duration = 60.0", "duration = 0.5")
+    .replace_once("measure_start = 5.0", "measure_start = 0.1");
     assert!(edited.contains("duration = 0.5") && edited.contains("measure_start = 0.1"));
     edited
 }

@@ -5,6 +5,7 @@
 //! an adapter exists.
 
 mod common;
+use common::ReplaceOnce;
 mod gpu_support;
 
 use frfsweep::engine::Engine;
@@ -58,7 +59,7 @@ fn welch_chirp(seconds: f64) -> String {
          [[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [0.002, 0.004, 0.006, 0.008]\n\n\
          [outputs]\nresponses = [\"sprung_displacement\", \"tire_force\"]\n",
     )
-    .replace("output_rate = 1000.0", "output_rate = 250.0")
+    .replace_once("output_rate = 1000.0", "output_rate = 250.0")
 }
 
 /// Peak heap (bytes) above the start while `engine` runs the chirp of `seconds`.

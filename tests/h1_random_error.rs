@@ -3,6 +3,9 @@
 //! must match the reported `h1_random_error` (Bendat and Piersol's formula with Welch's
 //! equivalent number of averages for 50 % overlapped Hann segments).
 
+mod common;
+use common::ReplaceOnce;
+
 use frfsweep::commands::estimate::{self, EstimateOptions};
 use frfsweep::spectral::{WelchRequest, WindowKind};
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -95,7 +98,7 @@ fn resolution_bias_at_the_resonances_is_reported() {
     let text = file
         .source
         .text
-        .replace("time_scale = 1.0", "time_scale = 0.25");
+        .replace_once("time_scale = 1.0", "time_scale = 0.25");
     let file = frfsweep::sweep::SweepFile::parse("quarter", &text).unwrap();
     let opts = frfsweep::run::RunOptions {
         quiet: true,

@@ -6,6 +6,9 @@
 //! sample also through the `frfsweep check` binary. Every file must be refused, without a panic
 //! and quickly, by an error that names the field and, where the file has the field, its line.
 
+mod common;
+use common::ReplaceOnce;
+
 use frfsweep::sweep::budget::{self, Limits};
 use frfsweep::sweep::SweepFile;
 use std::time::{Duration, Instant};
@@ -569,9 +572,9 @@ fn the_binary_refuses_a_sample_with_exit_code_1() {
 fn check_on_a_billion_variants_is_quick_and_refuses_without_the_flag() {
     let text = std::fs::read_to_string("sweeps/default.toml")
         .unwrap()
-        .replace("steps = 6 }", "steps = 1000 }")
-        .replace("steps = 40 }", "steps = 1000 }")
-        .replace(
+        .replace_once("steps = 6 }", "steps = 1000 }")
+        .replace_once("steps = 40 }", "steps = 1000 }")
+        .replace_once(
             "[outputs]",
             "[[axis]]\nparameter = \"damper.scale\"\nrange = { from = 0.5, to = 1.5, steps = 1000 }\n\n[outputs]",
         );

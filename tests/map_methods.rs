@@ -6,6 +6,7 @@
 //! answers differently there (2-40 %): not compared.
 
 mod common;
+use common::ReplaceOnce;
 
 use frfsweep::model::Response;
 use frfsweep::run;
@@ -15,14 +16,14 @@ use frfsweep::sweep::SweepFile;
 fn stepped_sine_and_chirp_h1_agree_on_the_nonlinear_model_where_coherence_is_high() {
     let amps = "values = [0.002, 0.01]";
     let sine = frfsweep::sweep::DEFAULT_SWEEP
-        .replace("log_range = { from = 0.002, to = 0.04, steps = 6 }", amps)
-        .replace(
+        .replace_once("log_range = { from = 0.002, to = 0.04, steps = 6 }", amps)
+        .replace_once(
             "log_range = { from = 0.5, to = 25.0, steps = 40 }",
             "values = [0.6, 0.9, 1.2, 1.5, 2.0, 2.8]",
         );
     let chirp = std::fs::read_to_string("sweeps/chirp-amplitude-map.toml")
         .unwrap()
-        .replace("log_range = { from = 0.001, to = 0.05, steps = 8 }", amps);
+        .replace_once("log_range = { from = 0.001, to = 0.05, steps = 8 }", amps);
     let (sf, cf) = (
         SweepFile::parse("sine", &sine).unwrap(),
         SweepFile::parse("chirp", &chirp).unwrap(),

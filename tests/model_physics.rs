@@ -2,6 +2,7 @@
 //! tire and the lift-off threshold, steady-state sine gain against the paper's eq. (6).
 
 mod common;
+use common::ReplaceOnce;
 
 use common::{linear_sweep, rel};
 use frfsweep::analytic::{closed_form, frf, LinearQuarterCar, Response as AResponse};
@@ -111,7 +112,7 @@ fn lift_off_run(amplitude: f64, f: f64) -> (f64, f64) {
         &exc,
         "[outputs]\nresponses = [\"total_tire_force\", \"tire_force\"]",
     )
-    .replace("lift_off = false", "lift_off = true");
+    .replace_once("lift_off = false", "lift_off = true");
     let file = SweepFile::parse("lift-off", &text).unwrap();
     let job = file.plan(0).unwrap().job(false).unwrap();
     let r = CpuEngine::new(Precision::F64).run_one(&job);
@@ -152,7 +153,7 @@ fn lift_off_starts_where_the_dynamic_load_first_exceeds_the_static_load() {
 #[test]
 fn tire_force_is_never_negative_even_when_the_wheel_hops() {
     let mut text = SweepFile::builtin_default().unwrap().source.text;
-    text = text.replace(
+    text = text.replace_once(
         "responses = [\"sprung_displacement\", \"unsprung_displacement\", \"sprung_acceleration\",\n             \"suspension_deflection\", \"tire_force\"]",
         "responses = [\"total_tire_force\"]",
     );

@@ -3,6 +3,7 @@
 //! first resonance; we hold every response within 1 % over 0.5-25 Hz with coherence > 0.99.
 
 mod common;
+use common::ReplaceOnce;
 
 use frfsweep::model::Response;
 use frfsweep::run::{self, validation};
@@ -46,9 +47,9 @@ fn paper_chirp_h1_matches_the_analytic_frf_within_1_percent_over_0_5_to_25_hz() 
 fn streaming_welch_in_the_engine_equals_batch_welch_of_the_recorded_history() {
     let text = std::fs::read_to_string("sweeps/paper-linear-validation.toml")
         .unwrap()
-        .replace("time_scale = 1.0", "time_scale = 0.1")
-        .replace("resolution = 0.025", "resolution = 0.1")
-        .replace(
+        .replace_once("time_scale = 1.0", "time_scale = 0.1")
+        .replace_once("resolution = 0.025", "resolution = 0.1")
+        .replace_once(
             "compare_band = [0.5, 25.0]",
             "compare_band = [0.5, 25.0]\nrecord = [0]",
         );

@@ -12,6 +12,7 @@
 //! why, unless `FRFSWEEP_REQUIRE_BROWSER=1` (set by `.ci/run`, which installs it): then it fails.
 
 mod common;
+use common::ReplaceOnce;
 
 use frfsweep::study::report;
 use frfsweep::sweep::SweepFile;
@@ -84,11 +85,11 @@ fn report_html_renders_in_headless_chromium_with_nothing_outside_it() {
     std::fs::write(&page, &html).unwrap();
     let checked = alone.path().join("checked.html");
     let with_script = html
-        .replace(
+        .replace_once(
             report::CSP,
             &format!("{}; script-src 'unsafe-inline'", report::CSP),
         )
-        .replace("</head>", &format!("{CHECK}\n</head>"));
+        .replace_once("</head>", &format!("{CHECK}\n</head>"));
     assert_ne!(with_script, html, "the check script went in");
     std::fs::write(&checked, with_script).unwrap();
     let profile = alone.path().join("profile");

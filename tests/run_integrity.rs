@@ -3,6 +3,9 @@
 //! resume, engines that do not mix refused, reused output directories refused, throughput of
 //! the whole run after a resume.
 
+mod common;
+use common::ReplaceOnce;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -45,10 +48,10 @@ fn small(dir: &Path, name: &str, amps: usize, freqs: usize, friction: f64) -> St
     std::fs::write(
         &p,
         frfsweep::sweep::DEFAULT_SWEEP
-            .replace("steps = 6 }", &format!("steps = {amps} }}"))
-            .replace("steps = 40 }", &format!("steps = {freqs} }}"))
-            .replace("force = 40.0,", &format!("force = {friction:?},"))
-            .replace(
+            .replace_once("steps = 6 }", &format!("steps = {amps} }}"))
+            .replace_once("steps = 40 }", &format!("steps = {freqs} }}"))
+            .replace_once("force = 40.0,", &format!("force = {friction:?},"))
+            .replace_once(
                 "formats = [\"npy\", \"csv\", \"png\", \"svg\"]",
                 "formats = [\"npy\", \"csv\"]",
             ),
@@ -210,10 +213,10 @@ fn sixteen_shards_of_a_map_with_one_batch_merge_into_the_unsharded_run() {
         &map,
         std::fs::read_to_string("sweeps/amplitude-frequency-map.toml")
             .unwrap()
-            .replace("to = 0.05, steps = 32 }", "to = 0.05, steps = 4 }")
-            .replace("to = 30.0, steps = 128 }", "to = 30.0, steps = 12 }")
-            .replace("settle_time = 8.0 ", "settle_time = 1.0 ")
-            .replace(
+            .replace_once("to = 0.05, steps = 32 }", "to = 0.05, steps = 4 }")
+            .replace_once("to = 30.0, steps = 128 }", "to = 30.0, steps = 12 }")
+            .replace_once("settle_time = 8.0 ", "settle_time = 1.0 ")
+            .replace_once(
                 "formats = [\"npy\", \"csv\", \"png\", \"svg\"]",
                 "formats = [\"npy\", \"csv\"]",
             ),
@@ -495,7 +498,7 @@ fn a_reused_out_is_refused_and_overwrite_clears_only_frfsweeps_files() {
         &two,
         std::fs::read_to_string(small(t, "base", 2, 3, 40.0))
             .unwrap()
-            .replace(
+            .replace_once(
                 "formats = [\"npy\", \"csv\"]",
                 "formats = [\"npy\", \"png\", \"svg\"]",
             ),
@@ -528,11 +531,11 @@ fn a_reused_out_is_refused_and_overwrite_clears_only_frfsweeps_files() {
         &line,
         std::fs::read_to_string(two)
             .unwrap()
-            .replace(
+            .replace_once(
                 "log_range = { from = 0.002, to = 0.04, steps = 2 }",
                 "values = [0.01]",
             )
-            .replace(
+            .replace_once(
                 "formats = [\"npy\", \"png\", \"svg\"]",
                 "formats = [\"npy\", \"png\"]",
             ),

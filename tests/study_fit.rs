@@ -6,6 +6,7 @@
 //! unsprung-mass resonance (the paper's Fig. 14 finding).
 
 mod common;
+use common::ReplaceOnce;
 
 use frfsweep::model::Response;
 use frfsweep::study::ablate::{self, AblateOptions};
@@ -293,10 +294,10 @@ fn ablation_friction_matters_at_the_body_resonance_hysteresis_at_wheel_hop() {
     let dir = tmp();
     let text = std::fs::read_to_string("sweeps/paper-nonlinear.toml")
         .unwrap()
-        .replace("time_scale = 1.0", "time_scale = 0.1")
-        .replace("tail = 20.0", "tail = 4.0")
-        .replace("resolution = 0.025", "resolution = 0.1")
-        .replace("overlap = 0.875", "overlap = 0.75");
+        .replace_once("time_scale = 1.0", "time_scale = 0.1")
+        .replace_once("tail = 20.0", "tail = 4.0")
+        .replace_once("resolution = 0.025", "resolution = 0.1")
+        .replace_once("overlap = 0.875", "overlap = 0.75");
     let file = SweepFile::parse("short-nonlinear.toml", &text).unwrap();
     let r = ablate::run(&AblateOptions {
         file,

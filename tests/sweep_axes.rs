@@ -1,5 +1,8 @@
 //! Axes: grids, jointly sampled Latin hypercubes, and the index <-> parameter mapping.
 
+mod common;
+use common::ReplaceOnce;
+
 use frfsweep::sweep::SweepFile;
 use std::path::Path;
 
@@ -49,7 +52,7 @@ fn latin_hypercube_axes_are_drawn_jointly_and_reproducibly() {
 fn a_grid_axis_times_a_sample_set() {
     let text = std::fs::read_to_string("sweeps/damper-design-lhs.toml")
         .unwrap()
-        .replace(
+        .replace_once(
             "[outputs]",
             "[[axis]]\nparameter = \"excitation.speed\"\nvalues = [10.0, 20.0, 30.0]\n\n[outputs]",
         );

@@ -1,6 +1,7 @@
 //! Every bad input gets its own clear error naming the field (and line where the file has it).
 
 mod common;
+use common::ReplaceOnce;
 
 use common::linear_sweep;
 use frfsweep::sweep::SweepFile;
@@ -33,7 +34,7 @@ fn the_base_file_is_accepted() {
 
 #[test]
 fn unknown_key_names_key_and_line() {
-    let text = base().replace(
+    let text = base().replace_once(
         "unsprung_mass = 40.0",
         "unsprung_mass = 40.0\nunsprung_mas = 41.0",
     );
@@ -47,7 +48,7 @@ fn unknown_key_names_key_and_line() {
 
 #[test]
 fn unknown_key_in_a_nested_table() {
-    let text = base().replace(
+    let text = base().replace_once(
         "coefficient = 1500.0",
         "coefficient = 1500.0\nfriction = { force = 40.0, smoothing = 0.01 }",
     );
@@ -61,7 +62,7 @@ fn unknown_key_in_a_nested_table() {
 
 #[test]
 fn negative_sprung_mass() {
-    let text = base().replace("sprung_mass = 300.0", "sprung_mass = -300.0");
+    let text = base().replace_once("sprung_mass = 300.0", "sprung_mass = -300.0");
     let e = err_of(&text);
     assert!(
         e.contains("`vehicle.sprung_mass`") && e.contains("positive") && e.contains("-300"),
@@ -78,7 +79,7 @@ fn negative_sprung_mass() {
 
 #[test]
 fn zero_unsprung_mass() {
-    let e = err_of(&base().replace("unsprung_mass = 40.0", "unsprung_mass = 0.0"));
+    let e = err_of(&base().replace_once("unsprung_mass = 40.0", "unsprung_mass = 0.0"));
     assert!(
         e.contains("`vehicle.unsprung_mass`") && e.contains("positive (got 0)"),
         "{e}"
@@ -87,19 +88,19 @@ fn zero_unsprung_mass() {
 
 #[test]
 fn zero_spring_rate() {
-    let e = err_of(&base().replace("rate = 25000.0", "rate = 0.0"));
+    let e = err_of(&base().replace_once("rate = 25000.0", "rate = 0.0"));
     assert!(e.contains("`spring.rate`") && e.contains("positive"), "{e}");
 }
 
 #[test]
 fn negative_tire_stiffness() {
-    let e = err_of(&base().replace("stiffness = 200000.0", "stiffness = -5.0"));
+    let e = err_of(&base().replace_once("stiffness = 200000.0", "stiffness = -5.0"));
     assert!(e.contains("`tire.stiffness`"), "{e}");
 }
 
 #[test]
 fn non_monotonic_spring_table() {
-    let text = base().replace(
+    let text = base().replace_once(
         "kind = \"linear\"\nrate = 25000.0",
         "kind = \"table\"\ncompression = [0.0, 0.1, 0.2]\nforce = [0.0, 3000.0, 2500.0]",
     );
@@ -116,7 +117,7 @@ fn non_monotonic_spring_table() {
 
 #[test]
 fn non_monotonic_damper_table() {
-    let text = base().replace(
+    let text = base().replace_once(
         "kind = \"linear\"\ncoefficient = 1500.0",
         "kind = \"table\"\ncompression = { velocity = [0.1, 0.2, 0.3], force = [200.0, 500.0, 400.0] }\nrebound = { velocity = [0.1, 0.5], force = [300.0, 900.0] }",
     );
@@ -129,7 +130,7 @@ fn non_monotonic_damper_table() {
 
 #[test]
 fn unsorted_damper_velocities() {
-    let text = base().replace(
+    let text = base().replace_once(
         "kind = \"linear\"\ncoefficient = 1500.0",
         "kind = \"table\"\ncompression = { velocity = [0.1, 0.5], force = [200.0, 500.0] }\nrebound = { velocity = [0.3, 0.2], force = [300.0, 900.0] }",
     );
@@ -142,7 +143,7 @@ fn unsorted_damper_velocities() {
 
 #[test]
 fn nan_is_rejected() {
-    let e = err_of(&base().replace("coefficient = 1500.0", "coefficient = nan"));
+    let e = err_of(&base().replace_once("coefficient = 1500.0", "coefficient = nan"));
     assert!(
         e.contains("`damper.coefficient`") && e.contains("finite"),
         "{e}"
@@ -151,7 +152,7 @@ fn nan_is_rejected() {
 
 #[test]
 fn infinity_is_rejected() {
-    let e = err_of(&base().replace("sprung_mass = 300.0", "sprung_mass = inf"));
+    let e = err_of(&base().replace_once("sprung_mass = 300.0", "sprung_mass = inf"));
     assert!(
         e.contains("`vehicle.sprung_mass`") && e.contains("finite"),
         "{e}"
@@ -160,11 +161,11 @@ fn infinity_is_rejected() {
 
 #[test]
 fn time_step_too_large_for_the_wheel_hop_mode() {
-    let text = base().replace(
+    let text = base().replace_once(
         "dt = 0.00025\noutput_rate = 1000.0",
         "dt = 0.05\noutput_rate = 20.0",
     );
-    let text = text.replace("frequency = 2.0", "frequency = 0.5");
+    let text = text.replace_once("frequency = 2.0", "frequency = 0.5");
     let e = err_of(&text);
     assert!(e.contains("`integration.dt` = 0.05 s is unstable"), "{e}");
     // wheel hop of the linear car: |λ| ≈ 75 rad/s, so the limit is about 2.6 / 75 s
@@ -179,11 +180,11 @@ fn time_step_too_large_for_the_wheel_hop_mode() {
 fn time_step_too_large_once_the_hard_limit_is_included() {
     // 2 ms is fine for the tire and spring but not for a 1e8 N/m hard limit
     let text = base()
-        .replace(
+        .replace_once(
             "rate = 25000.0",
             "rate = 25000.0\nhard_limit = { compression = 0.2, stiffness = 1.0e8 }",
         )
-        .replace(
+        .replace_once(
             "dt = 0.00025\noutput_rate = 1000.0",
             "dt = 0.002\noutput_rate = 500.0",
         );
@@ -196,7 +197,7 @@ fn time_step_too_large_once_the_hard_limit_is_included() {
 
 #[test]
 fn output_rate_must_divide_the_integration_rate() {
-    let e = err_of(&base().replace("output_rate = 1000.0", "output_rate = 1500.0"));
+    let e = err_of(&base().replace_once("output_rate = 1000.0", "output_rate = 1500.0"));
     assert!(
         e.contains("`integration.output_rate`") && e.contains("whole number"),
         "{e}"
@@ -205,7 +206,7 @@ fn output_rate_must_divide_the_integration_rate() {
 
 #[test]
 fn missing_required_field_for_the_kind() {
-    let e = err_of(&base().replace("frequency = 2.0", ""));
+    let e = err_of(&base().replace_once("frequency = 2.0", ""));
     assert!(
         e.contains("`excitation.frequency`") && e.contains("required"),
         "{e}"
@@ -214,7 +215,7 @@ fn missing_required_field_for_the_kind() {
 
 #[test]
 fn unknown_kind() {
-    let e = err_of(&base().replace("kind = \"stepped-sine\"", "kind = \"square\""));
+    let e = err_of(&base().replace_once("kind = \"stepped-sine\"", "kind = \"square\""));
     assert!(e.contains("square") && e.contains("line"), "{e}");
 }
 
@@ -283,7 +284,7 @@ fn unknown_response() {
 
 #[test]
 fn hard_limit_inside_the_bump_stop_gap() {
-    let text = base().replace(
+    let text = base().replace_once(
         "rate = 25000.0",
         "rate = 25000.0\nbump_stop = { gap = 0.2, stiffness = 30000.0 }\nhard_limit = { compression = 0.15 }",
     );
@@ -308,7 +309,7 @@ const AXIS_F: &str = "[[axis]]\nparameter = \"excitation.frequency\"\n";
 #[test]
 fn a_table_written_as_an_array_is_refused() {
     // read by position, this would swap the masses
-    let text = base().replace(
+    let text = base().replace_once(
         "[vehicle]\nsprung_mass = 300.0\nunsprung_mass = 40.0\n",
         "vehicle = [40.0, 300.0]\n",
     );
@@ -319,7 +320,7 @@ fn a_table_written_as_an_array_is_refused() {
     );
     assert!(e.contains("sprung_mass = ..."), "{e}");
 
-    let text = base().replace(
+    let text = base().replace_once(
         "rate = 25000.0",
         "rate = 25000.0\nbump_stop = [0.1, 30000.0, 0.0]",
     );
@@ -349,7 +350,7 @@ fn recorded_variants_must_exist() {
         "{e}"
     );
     // the last one is fine
-    let ok = text.replace("record = [0, 3]", "record = [0, 2]");
+    let ok = text.replace_once("record = [0, 3]", "record = [0, 2]");
     SweepFile::parse("ok.toml", &ok).unwrap();
 }
 
@@ -374,7 +375,7 @@ fn a_reversed_compare_band_is_refused() {
 #[test]
 fn keys_the_kind_does_not_read_are_refused() {
     // chirp keys in a stepped-sine file
-    let text = base().replace("frequency = 2.0", "frequency = 2.0\nend_frequency = 20.0");
+    let text = base().replace_once("frequency = 2.0", "frequency = 2.0\nend_frequency = 20.0");
     let e = err_at(&text, "end_frequency");
     assert!(
         e.contains("`excitation.end_frequency`")
@@ -391,7 +392,7 @@ fn keys_the_kind_does_not_read_are_refused() {
         "{e}"
     );
     // a bilinear key on a linear damper, a table key on a linear spring
-    let text = base().replace(
+    let text = base().replace_once(
         "coefficient = 1500.0",
         "coefficient = 1500.0\nc_low = 3000.0",
     );
@@ -400,7 +401,7 @@ fn keys_the_kind_does_not_read_are_refused() {
         e.contains("`damper.c_low`") && e.contains("\"linear\""),
         "{e}"
     );
-    let text = base().replace("rate = 25000.0", "rate = 25000.0\nforce = [0.0, 100.0]");
+    let text = base().replace_once("rate = 25000.0", "rate = 25000.0\nforce = [0.0, 100.0]");
     let e = err_at(&text, "force = [0.0, 100.0]");
     assert!(e.contains("`spring.force`"), "{e}");
     // ... and the same key swept on an axis
@@ -417,7 +418,7 @@ fn keys_the_kind_does_not_read_are_refused() {
 
 #[test]
 fn a_negative_bump_stop_gap_is_refused() {
-    let text = base().replace(
+    let text = base().replace_once(
         "rate = 25000.0",
         "rate = 25000.0\nbump_stop = { gap = -0.05, stiffness = 30000.0 }",
     );
@@ -430,7 +431,7 @@ fn a_negative_bump_stop_gap_is_refused() {
 
 #[test]
 fn a_rebound_stop_beyond_the_hard_limit_is_refused() {
-    let text = base().replace(
+    let text = base().replace_once(
         "rate = 25000.0",
         "rate = 25000.0\nhard_limit = { compression = 0.2 }\nrebound_stop = { compression = 0.25, stiffness = 50000.0 }",
     );
@@ -440,7 +441,7 @@ fn a_rebound_stop_beyond_the_hard_limit_is_refused() {
             && e.contains("beyond the hard limit (0.2 m)"),
         "{e}"
     );
-    let text = base().replace(
+    let text = base().replace_once(
         "rate = 25000.0",
         "rate = 25000.0\nbump_stop = { gap = 0.15, stiffness = 30000.0 }\nrebound_stop = { compression = 0.15, stiffness = 50000.0 }",
     );
@@ -451,11 +452,11 @@ fn a_rebound_stop_beyond_the_hard_limit_is_refused() {
 #[test]
 fn a_name_that_escapes_the_output_root_is_refused() {
     for bad in ["../../x", "a/b", "..", "", "c:\\\\tmp", "/etc"] {
-        let text = base().replace("name = \"linear-test\"", &format!("name = \"{bad}\""));
+        let text = base().replace_once("name = \"linear-test\"", &format!("name = \"{bad}\""));
         let e = err_at(&text, "name =");
         assert!(e.contains("`name`"), "{bad}: {e}");
     }
-    let ok = base().replace("name = \"linear-test\"", "name = \"map v2.1 (soft)\"");
+    let ok = base().replace_once("name = \"linear-test\"", "name = \"map v2.1 (soft)\"");
     SweepFile::parse("ok.toml", &ok).unwrap();
 }
 
@@ -555,7 +556,7 @@ fn a_frequency_at_nyquist_is_refused() {
         e.contains("`integration.output_rate`") && e.contains("at or above Nyquist (500 Hz)"),
         "{e}"
     );
-    let ok = chirp.replace("500.0", "499.0");
+    let ok = chirp.replace_once("500.0", "499.0");
     SweepFile::parse("ok.toml", &linear_sweep(&ok, "")).unwrap();
     // a sine exactly at Nyquist, one harmonic
     let sine = "kind = \"stepped-sine\"\namplitude = 0.01\nfrequency = 500.0\nharmonics = 1";
@@ -622,8 +623,8 @@ fn thd_of_a_valid_case_is_right() {
         sine,
         "[outputs]\nresponses = [\"unsprung_displacement\", \"suspension_deflection\", \"tire_force\"]\n",
     )
-        .replace("dt = 0.00025", "dt = 0.000125")
-        .replace("output_rate = 1000.0", "output_rate = 4000.0");
+        .replace_once("dt = 0.00025", "dt = 0.000125")
+        .replace_once("output_rate = 1000.0", "output_rate = 4000.0");
     let file = SweepFile::parse("thd.toml", &text).unwrap();
     let res = frfsweep::run::simulate(&file, &Default::default()).unwrap();
     let v = &res.variants[0];
@@ -645,7 +646,7 @@ fn a_run_where_every_variant_diverged_says_so() {
         sine,
         "[[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [0.4, 0.5]\n",
     )
-    .replace(
+    .replace_once(
         "rate = 25000.0",
         "rate = 25000.0\nbump_stop = { gap = 0.45, stiffness = 1.0e14 }",
     );
@@ -684,7 +685,7 @@ fn sequential_is_a_paper_chirp_key() {
         other => panic!("not a chirp: {other:?}"),
     }
     // refused on a stepped sine, naming the key and its line
-    let text = base().replace("frequency = 2.0", "frequency = 2.0\nsequential = true");
+    let text = base().replace_once("frequency = 2.0", "frequency = 2.0\nsequential = true");
     let e = err_at(&text, "sequential");
     assert!(
         e.contains("`excitation.sequential`") && e.contains("\"paper-chirp\""),

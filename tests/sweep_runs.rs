@@ -2,6 +2,7 @@
 //! map methods on the linear model against the analytic FRF.
 
 mod common;
+use common::ReplaceOnce;
 
 use frfsweep::analytic::{self, LinearQuarterCar};
 use frfsweep::model::Response;
@@ -122,9 +123,9 @@ fn merged_shards_equal_the_unsharded_run_and_compare_says_so() {
     std::fs::write(
         &sweep,
         frfsweep::sweep::DEFAULT_SWEEP
-            .replace("steps = 6 }", "steps = 3 }")
-            .replace("steps = 40 }", "steps = 10 }")
-            .replace(
+            .replace_once("steps = 6 }", "steps = 3 }")
+            .replace_once("steps = 40 }", "steps = 10 }")
+            .replace_once(
                 "formats = [\"npy\", \"csv\", \"png\", \"svg\"]",
                 "formats = [\"npy\", \"csv\"]",
             ),
@@ -187,7 +188,7 @@ fn merged_shards_equal_the_unsharded_run_and_compare_says_so() {
         &changed,
         std::fs::read_to_string(&sweep)
             .unwrap()
-            .replace("time_constant = 0.004", "time_constant = 0.006"),
+            .replace_once("time_constant = 0.004", "time_constant = 0.006"),
     )
     .unwrap();
     assert!(
@@ -238,7 +239,7 @@ fn linear() -> LinearQuarterCar {
 #[test]
 fn linear_map_by_stepped_sine_equals_the_analytic_frf() {
     // amplitude x frequency, amplitude first (rows), frequency last (columns)
-    let text = std::fs::read_to_string("sweeps/linear-validation.toml").unwrap().replace(
+    let text = std::fs::read_to_string("sweeps/linear-validation.toml").unwrap().replace_once(
         "[[axis]]\nparameter = \"excitation.frequency\"\nlog_range = { from = 0.5, to = 30.0, steps = 60 }",
         "[[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [0.001, 0.01, 0.05]\n\n\
          [[axis]]\nparameter = \"excitation.frequency\"\nlog_range = { from = 0.5, to = 30.0, steps = 12 }",
@@ -265,7 +266,7 @@ fn linear_map_by_stepped_sine_equals_the_analytic_frf() {
 fn linear_map_by_chirp_per_amplitude_equals_the_analytic_frf() {
     let text = std::fs::read_to_string("sweeps/paper-linear-validation.toml")
         .unwrap()
-        .replace(
+        .replace_once(
             "[outputs]",
             "[[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [0.002, 0.02]\n\n[outputs]",
         );

@@ -4,6 +4,7 @@
 //! resume.
 
 mod common;
+use common::ReplaceOnce;
 
 use frfsweep::run::{self, RunOptions};
 use frfsweep::sweep::SweepFile;
@@ -179,11 +180,11 @@ fn malformed_table_files_name_file_column_and_row() {
         assert!(m.contains(want), "{want:?} missing from: {m}");
     }
     // A velocity that does not increase: the velocity column is named.
-    let csv = dyno_csv(&COMP_F).replace("0.3,578.0", "0.2,578.0");
+    let csv = dyno_csv(&COMP_F).replace_once("0.3,578.0", "0.2,578.0");
     let m = error_of(&csv, FILE_DAMPER);
     assert!(m.contains("column \"v_comp_mps\", row 4 (line 5)"), "{m}");
     // A cell that is not a number: the reader's line and column.
-    let csv = dyno_csv(&COMP_F).replace("1404.0", "1.4kN");
+    let csv = dyno_csv(&COMP_F).replace_once("1404.0", "1.4kN");
     let m = error_of(&csv, FILE_DAMPER);
     assert!(
         m.contains("dyno.csv: line 7, column \"F_comp_N\"") && m.contains("not a number"),
@@ -192,7 +193,7 @@ fn malformed_table_files_name_file_column_and_row() {
     // A column the file lacks.
     let m = error_of(
         &dyno_csv(&COMP_F),
-        &FILE_DAMPER.replace("\"F_comp_N\"", "\"F_N\""),
+        &FILE_DAMPER.replace_once("\"F_comp_N\"", "\"F_N\""),
     );
     assert!(
         m.contains("damper.compression.force") && m.contains("no column named \"F_N\""),
@@ -201,13 +202,13 @@ fn malformed_table_files_name_file_column_and_row() {
     // A key the reference does not know.
     let m = error_of(
         &dyno_csv(&COMP_F),
-        &FILE_DAMPER.replace("velocity = \"v_comp_mps\"", "speed = \"v_comp_mps\""),
+        &FILE_DAMPER.replace_once("velocity = \"v_comp_mps\"", "speed = \"v_comp_mps\""),
     );
     assert!(m.contains("damper.compression.speed"), "{m}");
     // A missing file.
     let m = error_of(
         &dyno_csv(&COMP_F),
-        &FILE_DAMPER.replace("dyno.csv", "nope.csv"),
+        &FILE_DAMPER.replace_each("dyno.csv", "nope.csv", 2),
     );
     assert!(
         m.contains("nope.csv") && m.contains("damper.compression.file"),

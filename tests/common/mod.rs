@@ -78,11 +78,43 @@ pub fn rel(a: f64, b: f64) -> f64 {
 pub fn short_linear(dir: &std::path::Path) -> std::path::PathBuf {
     let text = std::fs::read_to_string("sweeps/paper-linear-validation.toml")
         .unwrap()
-        .replace("time_scale = 1.0", "time_scale = 0.05")
-        .replace("tail = 20.0", "tail = 2.0")
-        .replace("resolution = 0.025", "resolution = 0.2")
-        .replace("dt = 0.00025", "dt = 0.001");
+        .replace_once("time_scale = 1.0", "time_scale = 0.05")
+        .replace_once("tail = 20.0", "tail = 2.0")
+        .replace_once("resolution = 0.025", "resolution = 0.2")
+        .replace_once("dt = 0.00025", "dt = 0.001");
     let p = dir.join("short.toml");
     std::fs::write(&p, text).unwrap();
     p
+}
+
+/// Edits of sweep-file text that must apply: a test whose edit silently misses tests nothing.
+pub trait ReplaceOnce {
+    /// `self` with the one occurrence of `from` replaced by `to`; panics, naming `from`, when
+    /// it occurs zero times or more than once.
+    fn replace_once(&self, from: &str, to: &str) -> String;
+    /// `self` with every occurrence of `from` replaced by `to`; panics unless there are
+    /// exactly `n`.
+    fn replace_each(&self, from: &str, to: &str, n: usize) -> String;
+}
+
+impl ReplaceOnce for str {
+    #[track_caller]
+    fn replace_once(&self, from: &str, to: &str) -> String {
+        let n = self.matches(from).count();
+        assert!(
+            n == 1,
+            "replace_once: {from:?} occurs {n} times in the text (expected once)"
+        );
+        self.replacen(from, to, 1)
+    }
+
+    #[track_caller]
+    fn replace_each(&self, from: &str, to: &str, n: usize) -> String {
+        let found = self.matches(from).count();
+        assert!(
+            found == n,
+            "replace_each: {from:?} occurs {found} times in the text (expected {n})"
+        );
+        self.replace(from, to)
+    }
 }
