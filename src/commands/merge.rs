@@ -77,23 +77,7 @@ pub fn merge(shards: &[PathBuf], out: &Path, overwrite: bool) -> Result<RunSumma
     if shards.is_empty() {
         return Err(Error::Other("give the shard directories to merge".into()));
     }
-    // The output must not be a shard nor lie inside one: writing it would destroy the shard.
-    let out_abs = resolve(out)?;
-    for d in shards {
-        let d_abs = resolve(d)?;
-        if out_abs.starts_with(&d_abs) {
-            return Err(Error::Other(format!(
-                "--out {} is {} shard {}: merge into a directory outside every shard",
-                out.display(),
-                if out_abs == d_abs {
-                    "the"
-                } else {
-                    "inside the"
-                },
-                d.display()
-            )));
-        }
-    }
+    check_outside_shards(shards, out)?;
     let mut locks = vec![];
     let mut first: Option<(PathBuf, store::Progress)> = None;
     let mut all: Vec<(PathBuf, store::Progress)> = vec![];
@@ -112,42 +96,7 @@ pub fn merge(shards: &[PathBuf], out: &Path, overwrite: bool) -> Result<RunSumma
         let p = store::read_progress(d)?
             .ok_or_else(|| Error::Other(format!("{}: no progress.json", d.display())))?;
         if let Some((fd, f)) = &first {
-            let why = if p.spec_hash != f.spec_hash {
-                Some(format!("spec {} differs from {}", p.spec_hash, f.spec_hash))
-            } else if p.batch_size != f.batch_size {
-                Some(format!(
-                    "batch size {} differs from {}",
-                    p.batch_size, f.batch_size
-                ))
-            } else if p.shard.1 != f.shard.1 {
-                Some(format!(
-                    "it is one of {} shards, not {}",
-                    p.shard.1, f.shard.1
-                ))
-            } else if p.layout != f.layout || p.variants != f.variants {
-                Some("its batch layout differs".into())
-            } else {
-                None
-            };
-            if let Some(why) = why {
-                return Err(Error::Other(format!(
-                    "{}: cannot merge: {why}",
-                    d.display()
-                )));
-            }
-            if let (Some(a), Some(b)) = (f.finished.first(), p.finished.first()) {
-                rundir::check_engines(
-                    &format!(
-                        "cannot merge {} (computed on {}) with {}",
-                        d.display(),
-                        b.engine,
-                        fd.display()
-                    ),
-                    (&a.engine, &a.precision),
-                    (&b.engine, &b.precision),
-                    "rerun the shard",
-                )?;
-            }
+            check_compatible(d, &p, fd, f)?;
         } else {
             text = m["spec_text"].as_str().unwrap_or_default().to_string();
             name = m["spec_file"].as_str().unwrap_or("merged").to_string();
@@ -175,7 +124,7 @@ pub fn merge(shards: &[PathBuf], out: &Path, overwrite: bool) -> Result<RunSumma
         }
         all.push((d.clone(), p));
     }
-    let (fd, f) = first.expect("at least one shard");
+    let (_, f) = first.expect("at least one shard");
     let missing: Vec<usize> = (0..f.shard.1)
         .filter(|i| !all.iter().any(|(_, p)| p.shard.0 == *i))
         .collect();
@@ -185,8 +134,6 @@ pub fn merge(shards: &[PathBuf], out: &Path, overwrite: bool) -> Result<RunSumma
             f.shard.1
         )));
     }
-    // Every batch against the first shard's engine (shards of one engine may still hold
-    // batches of another after a GPU fallback), and every batch file verified.
     let base = std::path::Path::new(&name)
         .parent()
         .unwrap_or(std::path::Path::new(""));
@@ -197,53 +144,11 @@ pub fn merge(shards: &[PathBuf], out: &Path, overwrite: bool) -> Result<RunSumma
         ));
     }
     let (_, freqs) = run::layout(&file)?;
-    let reference = all
-        .iter()
-        .flat_map(|(_, p)| p.finished.first())
-        .next()
-        .cloned();
-    for (d, p) in &all {
-        for b in &p.finished {
-            if let Some(r) = &reference {
-                rundir::check_engines(
-                    &format!(
-                        "cannot merge {}: variants {}..{} were computed on {}",
-                        d.display(),
-                        b.start,
-                        b.end,
-                        b.engine
-                    ),
-                    (&r.engine, &r.precision),
-                    (&b.engine, &b.precision),
-                    "rerun the shard",
-                )?;
-            }
-            store::read_batch(d, b, &p.layout, &freqs)?;
-        }
-    }
-    let _ = fd;
+    verify_batches(&all, &freqs)?;
     let _lock = rundir::lock(out)?;
     rundir::claim(out, overwrite, true)?;
     std::fs::create_dir_all(out.join("batches")).map_err(|e| Error::io(out, e))?;
-    let mut finished = vec![];
-    for (d, p) in &all {
-        for b in &p.finished {
-            let from = store::batch_path(d, b.start);
-            let to = store::batch_path(out, b.start);
-            let bytes = std::fs::read(&from).map_err(|e| Error::io(&from, e))?;
-            crate::output::write_atomic(&to, |w| std::io::Write::write_all(w, &bytes))?;
-            finished.push(b.clone());
-        }
-        for entry in std::fs::read_dir(d).map_err(|e| Error::io(d, e))? {
-            let e = entry.map_err(|e| Error::io(d, e))?;
-            let n = e.file_name().to_string_lossy().into_owned();
-            if n.starts_with("history_") && n.ends_with(".csv") {
-                let to = out.join(&n);
-                let bytes = std::fs::read(e.path()).map_err(|err| Error::io(e.path(), err))?;
-                crate::output::write_atomic(&to, |w| std::io::Write::write_all(w, &bytes))?;
-            }
-        }
-    }
+    let finished = copy_shards(&all, out)?;
     let mut progress = store::Progress::new(
         f.spec_hash.clone(),
         f.variants,
@@ -263,4 +168,122 @@ pub fn merge(shards: &[PathBuf], out: &Path, overwrite: bool) -> Result<RunSumma
         std::time::SystemTime::now(),
         t0,
     )
+}
+
+/// The output must not be a shard nor lie inside one: writing it would destroy the shard.
+fn check_outside_shards(shards: &[PathBuf], out: &Path) -> Result<()> {
+    let out_abs = resolve(out)?;
+    for d in shards {
+        let d_abs = resolve(d)?;
+        if out_abs.starts_with(&d_abs) {
+            return Err(Error::Other(format!(
+                "--out {} is {} shard {}: merge into a directory outside every shard",
+                out.display(),
+                if out_abs == d_abs {
+                    "the"
+                } else {
+                    "inside the"
+                },
+                d.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Shard `d` (its progress `p`) can join the first shard `fd` (its progress `f`): the same
+/// spec, batch size, shard count, layout, and engine family and precision.
+fn check_compatible(d: &Path, p: &store::Progress, fd: &Path, f: &store::Progress) -> Result<()> {
+    let why = if p.spec_hash != f.spec_hash {
+        Some(format!("spec {} differs from {}", p.spec_hash, f.spec_hash))
+    } else if p.batch_size != f.batch_size {
+        Some(format!(
+            "batch size {} differs from {}",
+            p.batch_size, f.batch_size
+        ))
+    } else if p.shard.1 != f.shard.1 {
+        Some(format!(
+            "it is one of {} shards, not {}",
+            p.shard.1, f.shard.1
+        ))
+    } else if p.layout != f.layout || p.variants != f.variants {
+        Some("its batch layout differs".into())
+    } else {
+        None
+    };
+    if let Some(why) = why {
+        return Err(Error::Other(format!(
+            "{}: cannot merge: {why}",
+            d.display()
+        )));
+    }
+    if let (Some(a), Some(b)) = (f.finished.first(), p.finished.first()) {
+        rundir::check_engines(
+            &format!(
+                "cannot merge {} (computed on {}) with {}",
+                d.display(),
+                b.engine,
+                fd.display()
+            ),
+            (&a.engine, &a.precision),
+            (&b.engine, &b.precision),
+            "rerun the shard",
+        )?;
+    }
+    Ok(())
+}
+
+/// Every batch of every shard against the first batch's engine (shards of one engine may still
+/// hold batches of another after a GPU fallback), and every batch file verified (size, CRC-32,
+/// shape).
+fn verify_batches(all: &[(PathBuf, store::Progress)], freqs: &[f64]) -> Result<()> {
+    let reference = all
+        .iter()
+        .flat_map(|(_, p)| p.finished.first())
+        .next()
+        .cloned();
+    for (d, p) in all {
+        for b in &p.finished {
+            if let Some(r) = &reference {
+                rundir::check_engines(
+                    &format!(
+                        "cannot merge {}: variants {}..{} were computed on {}",
+                        d.display(),
+                        b.start,
+                        b.end,
+                        b.engine
+                    ),
+                    (&r.engine, &r.precision),
+                    (&b.engine, &b.precision),
+                    "rerun the shard",
+                )?;
+            }
+            store::read_batch(d, b, &p.layout, freqs)?;
+        }
+    }
+    Ok(())
+}
+
+/// Copies every shard's batch files and recorded histories into `out`; returns the batches.
+fn copy_shards(all: &[(PathBuf, store::Progress)], out: &Path) -> Result<Vec<store::BatchRecord>> {
+    let mut finished = vec![];
+    for (d, p) in all {
+        for b in &p.finished {
+            let from = store::batch_path(d, b.start);
+            let to = store::batch_path(out, b.start);
+            let bytes = std::fs::read(&from).map_err(|e| Error::io(&from, e))?;
+            crate::output::write_atomic(&to, |w| std::io::Write::write_all(w, &bytes))?;
+            finished.push(b.clone());
+        }
+        for entry in std::fs::read_dir(d).map_err(|e| Error::io(d, e))? {
+            let e = entry.map_err(|e| Error::io(d, e))?;
+            let n = e.file_name().to_string_lossy().into_owned();
+            if n.starts_with("history_") && n.ends_with(".csv") {
+                let to = out.join(&n);
+                let bytes = std::fs::read(e.path()).map_err(|err| Error::io(e.path(), err))?;
+                crate::output::write_atomic(&to, |w| std::io::Write::write_all(w, &bytes))?;
+            }
+        }
+    }
+    Ok(finished)
 }

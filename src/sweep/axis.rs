@@ -103,60 +103,7 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
             }
             _ => grow(i, a.values.as_ref().map_or(0, Vec::len).max(1), "values")?,
         }
-        let values = if let Some(r) = &a.range {
-            linspace(r.from, r.to, r.steps)
-        } else if let Some(r) = &a.log_range {
-            let mut v: Vec<f64> = linspace(r.from.ln(), r.to.ln(), r.steps)
-                .into_iter()
-                .map(f64::exp)
-                .collect();
-            // exp(ln(x)) is not always x: keep the ends exactly as written.
-            v[0] = r.from;
-            if r.steps > 1 {
-                v[r.steps - 1] = r.to;
-            }
-            v
-        } else {
-            let v = a.values.clone().unwrap_or_default();
-            if v.is_empty() {
-                return Err(src.invalid(
-                    &field("values"),
-                    "is empty: an axis needs at least one value",
-                ));
-            }
-            if let Some(j) = v.iter().position(|x| !x.is_finite()) {
-                return Err(src.invalid(&field("values"), format!("value {j} is not finite")));
-            }
-            v
-        };
-        // The arrays' axes, the maps and the Bode overlays need an ordered axis.
-        let which = match (&a.range, &a.log_range) {
-            (Some(_), _) => "range",
-            (_, Some(_)) => "log_range",
-            _ => "values",
-        };
-        if let Some(j) = values.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(src.invalid(
-                &field(which),
-                if which == "values" {
-                    format!(
-                        "values must increase strictly: value {} ({}) {} value {j} ({}); write them in increasing order without repeats",
-                        j + 1,
-                        values[j + 1],
-                        if values[j + 1] == values[j] { "repeats" } else { "is below" },
-                        values[j]
-                    )
-                } else {
-                    format!(
-                        "from ({}) must be below to ({}) when steps > 1 (got {} steps{})",
-                        values[0],
-                        values[values.len() - 1],
-                        values.len(),
-                        if values[j + 1] == values[j] { ", repeated values" } else { "" }
-                    )
-                },
-            ));
-        }
+        let values = grid_values(a, i, src)?;
         let dim = out.len();
         out.push(Axis {
             parameter: a.parameter.clone(),
@@ -166,6 +113,80 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
             source: i,
         });
     }
+    let dim = out.len();
+    out.extend(sampled_axes(sampled, dim, src)?);
+    Ok(out)
+}
+
+/// The values of grid axis `a` (entry `i` of the file): from `range`, `log_range` (the ends
+/// exactly as written) or `values`, checked finite and strictly increasing.
+fn grid_values(a: &AxisSpec, i: usize, src: &Source) -> Result<Vec<f64>> {
+    let field = |f: &str| format!("axis[{i}].{f}");
+    let values = if let Some(r) = &a.range {
+        linspace(r.from, r.to, r.steps)
+    } else if let Some(r) = &a.log_range {
+        let mut v: Vec<f64> = linspace(r.from.ln(), r.to.ln(), r.steps)
+            .into_iter()
+            .map(f64::exp)
+            .collect();
+        // exp(ln(x)) is not always x: keep the ends exactly as written.
+        v[0] = r.from;
+        if r.steps > 1 {
+            v[r.steps - 1] = r.to;
+        }
+        v
+    } else {
+        let v = a.values.clone().unwrap_or_default();
+        if v.is_empty() {
+            return Err(src.invalid(
+                &field("values"),
+                "is empty: an axis needs at least one value",
+            ));
+        }
+        if let Some(j) = v.iter().position(|x| !x.is_finite()) {
+            return Err(src.invalid(&field("values"), format!("value {j} is not finite")));
+        }
+        v
+    };
+    // The arrays' axes, the maps and the Bode overlays need an ordered axis.
+    let which = match (&a.range, &a.log_range) {
+        (Some(_), _) => "range",
+        (_, Some(_)) => "log_range",
+        _ => "values",
+    };
+    if let Some(j) = values.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(src.invalid(
+            &field(which),
+            if which == "values" {
+                format!(
+                    "values must increase strictly: value {} ({}) {} value {j} ({}); write them in increasing order without repeats",
+                    j + 1,
+                    values[j + 1],
+                    if values[j + 1] == values[j] { "repeats" } else { "is below" },
+                    values[j]
+                )
+            } else {
+                format!(
+                    "from ({}) must be below to ({}) when steps > 1 (got {} steps{})",
+                    values[0],
+                    values[values.len() - 1],
+                    values.len(),
+                    if values[j + 1] == values[j] { ", repeated values" } else { "" }
+                )
+            },
+        ));
+    }
+    Ok(values)
+}
+
+/// The sampled axes (entry index, parameter, samples), drawn jointly along one dimension
+/// `dim`: their count, seed and method must agree.
+fn sampled_axes(
+    sampled: Vec<(usize, String, super::spec::SamplesSpec)>,
+    dim: usize,
+    src: &Source,
+) -> Result<Vec<Axis>> {
+    let mut out = Vec::new();
     if let Some(&(i0, _, first)) = sampled.first() {
         for &(i, _, sm) in &sampled[1..] {
             if sm.count != first.count || sm.seed != first.seed || sm.method != first.method {
@@ -179,7 +200,6 @@ pub fn resolve(axes: &[AxisSpec], src: &Source) -> Result<Vec<Axis>> {
             }
         }
         let draws = draw(first.method, first.count, sampled.len(), first.seed);
-        let dim = out.len();
         for (k, (source, parameter, sm)) in sampled.into_iter().enumerate() {
             let values = draws
                 .iter()

@@ -6,10 +6,7 @@ use super::spec::*;
 use super::{budget, Source};
 use crate::engine::{Job, Precision};
 use crate::error::{Error, Result};
-use crate::excitation::{
-    ChirpSegment, CompositeChirp, Excitation, LineGrid, Multisine, Profile, RandomRoad, RoadClass,
-    Sine,
-};
+use crate::excitation::{Excitation, Multisine};
 use crate::model::damper::signed_table;
 use crate::model::table::check_points;
 use crate::model::{
@@ -162,7 +159,7 @@ impl Checker<'_> {
         self.src.invalid(field, reason)
     }
 
-    fn finite(&self, field: &str, v: f64) -> Result<f64> {
+    pub(super) fn finite(&self, field: &str, v: f64) -> Result<f64> {
         if v.is_finite() {
             Ok(v)
         } else {
@@ -170,7 +167,7 @@ impl Checker<'_> {
         }
     }
 
-    fn positive(&self, field: &str, v: f64) -> Result<f64> {
+    pub(super) fn positive(&self, field: &str, v: f64) -> Result<f64> {
         self.finite(field, v)?;
         if v > 0.0 {
             Ok(v)
@@ -179,7 +176,7 @@ impl Checker<'_> {
         }
     }
 
-    fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
+    pub(super) fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
         self.finite(field, v)?;
         if v >= 0.0 {
             Ok(v)
@@ -188,7 +185,7 @@ impl Checker<'_> {
         }
     }
 
-    fn required<T: Copy>(&self, field: &str, v: Option<T>, kind: &str) -> Result<T> {
+    pub(super) fn required<T: Copy>(&self, field: &str, v: Option<T>, kind: &str) -> Result<T> {
         v.ok_or_else(|| self.err(field, format!("is required for kind = \"{kind}\"")))
     }
 
@@ -259,7 +256,8 @@ pub fn plan(spec: &SweepSpec, src: &Source, cars: &CarCache) -> Result<Plan> {
             ),
         ));
     }
-    let (excitation, duration, measure_start, harmonic) = excitation(&spec.excitation, &c)?;
+    let (excitation, duration, measure_start, harmonic) =
+        super::excitation_plan::excitation(&spec.excitation, &c)?;
     let nyquist = 0.5 * output_rate;
     if excitation.max_frequency() >= nyquist {
         return Err(c.err(
@@ -658,7 +656,7 @@ fn damper(d: &DamperSpec, c: &Checker) -> Result<Damper<f64>> {
 
 /// A key of `section` that the `kind` in use ignores is an error (it would be silently
 /// dropped): each entry is the key, whether the file sets it, and the kinds that read it.
-fn unused_keys(
+pub(super) fn unused_keys(
     section: &str,
     kind: &str,
     keys: &[(&str, bool, &[&str])],
@@ -724,375 +722,6 @@ pub fn check_file(spec: &SweepSpec, src: &Source, variants: usize) -> Result<()>
         }
     }
     Ok(())
-}
-
-type ExcitationPlan = (Excitation, f64, f64, Option<(f64, usize)>);
-
-fn excitation(e: &ExcitationSpec, c: &Checker) -> Result<ExcitationPlan> {
-    let kind = |k: ExcitationKind| match k {
-        ExcitationKind::SteppedSine => "stepped-sine",
-        ExcitationKind::Chirp => "chirp",
-        ExcitationKind::CompositeChirp => "composite-chirp",
-        ExcitationKind::PaperChirp => "paper-chirp",
-        ExcitationKind::Eusama => "eusama",
-        ExcitationKind::Iso8608 => "iso8608",
-        ExcitationKind::Multisine => "multisine",
-    };
-    let k = kind(e.kind);
-    unused_keys(
-        "excitation",
-        k,
-        &[
-            (
-                "amplitude",
-                e.amplitude.is_some(),
-                &[
-                    "stepped-sine",
-                    "chirp",
-                    "paper-chirp",
-                    "eusama",
-                    "multisine",
-                ],
-            ),
-            ("frequency", e.frequency.is_some(), &["stepped-sine"]),
-            (
-                "settle_cycles",
-                e.settle_cycles.is_some(),
-                &["stepped-sine"],
-            ),
-            (
-                "measure_cycles",
-                e.measure_cycles.is_some(),
-                &["stepped-sine"],
-            ),
-            ("settle_time", e.settle_time.is_some(), &["stepped-sine"]),
-            ("measure_time", e.measure_time.is_some(), &["stepped-sine"]),
-            ("harmonics", e.harmonics.is_some(), &["stepped-sine"]),
-            ("start_frequency", e.start_frequency.is_some(), &["chirp"]),
-            ("end_frequency", e.end_frequency.is_some(), &["chirp"]),
-            (
-                "duration",
-                e.duration.is_some(),
-                &["chirp", "eusama", "iso8608"],
-            ),
-            ("taper", e.taper.is_some(), &["chirp"]),
-            ("segments", e.segments.is_some(), &["composite-chirp"]),
-            (
-                "tail",
-                e.tail.is_some(),
-                &["chirp", "composite-chirp", "paper-chirp", "eusama"],
-            ),
-            ("time_scale", e.time_scale.is_some(), &["paper-chirp"]),
-            ("sequential", e.sequential.is_some(), &["paper-chirp"]),
-            ("run_down", e.run_down.is_some(), &["eusama"]),
-            ("class", e.class.is_some(), &["iso8608"]),
-            ("speed", e.speed.is_some(), &["iso8608"]),
-            ("seed", e.seed.is_some(), &["iso8608", "multisine"]),
-            ("band", e.band.is_some(), &["multisine"]),
-            ("resolution", e.resolution.is_some(), &["multisine"]),
-            ("periods", e.periods.is_some(), &["multisine"]),
-            (
-                "transient_periods",
-                e.transient_periods.is_some(),
-                &["multisine"],
-            ),
-            ("realizations", e.realizations.is_some(), &["multisine"]),
-            ("realization", e.realization.is_some(), &["multisine"]),
-            ("profile", e.profile.is_some(), &["multisine"]),
-            ("lines", e.lines.is_some(), &["multisine"]),
-            ("road_harmonics", e.road_harmonics.is_some(), &["iso8608"]),
-            (
-                "min_spatial_frequency",
-                e.min_spatial_frequency.is_some(),
-                &["iso8608"],
-            ),
-            (
-                "max_spatial_frequency",
-                e.max_spatial_frequency.is_some(),
-                &["iso8608"],
-            ),
-            (
-                "measure_start",
-                e.measure_start.is_some(),
-                &[
-                    "chirp",
-                    "composite-chirp",
-                    "paper-chirp",
-                    "eusama",
-                    "iso8608",
-                ],
-            ),
-        ],
-        c,
-    )?;
-    let amplitude = |default: Option<f64>| -> Result<f64> {
-        let a = match (e.amplitude, default) {
-            (Some(a), _) => a,
-            (None, Some(d)) => d,
-            (None, None) => {
-                return Err(c.err(
-                    "excitation.amplitude",
-                    format!("is required for kind = \"{k}\""),
-                ))
-            }
-        };
-        c.positive("excitation.amplitude", a)
-    };
-    let measure_start =
-        c.non_negative("excitation.measure_start", e.measure_start.unwrap_or(0.0))?;
-    let tail = c.non_negative("excitation.tail", e.tail.unwrap_or(0.0))?;
-    Ok(match e.kind {
-        ExcitationKind::SteppedSine => {
-            let a = amplitude(None)?;
-            let f = c.positive(
-                "excitation.frequency",
-                c.required("excitation.frequency", e.frequency, k)?,
-            )?;
-            let period = 1.0 / f;
-            // Each window is the longer of its cycle count and its time, so a map can settle for
-            // a fixed minimum time at high frequencies and a fixed number of periods at low ones.
-            let settle = (period
-                * c.non_negative("excitation.settle_cycles", e.settle_cycles.unwrap_or(20.0))?)
-            .max(c.non_negative("excitation.settle_time", e.settle_time.unwrap_or(0.0))?);
-            let measure = (period
-                * c.non_negative(
-                    "excitation.measure_cycles",
-                    e.measure_cycles.unwrap_or(10.0),
-                )?)
-            .max(c.non_negative("excitation.measure_time", e.measure_time.unwrap_or(0.0))?);
-            if measure <= 0.0 {
-                return Err(c.err(
-                    "excitation.measure_cycles",
-                    "the measurement window is empty (measure_cycles and measure_time are both 0)",
-                ));
-            }
-            let harmonics = e.harmonics.unwrap_or(5);
-            if harmonics == 0 {
-                return Err(c.err("excitation.harmonics", "must be at least 1"));
-            }
-            if harmonics > budget::MAX_HARMONICS {
-                return Err(c.err(
-                    "excitation.harmonics",
-                    format!(
-                        "{harmonics} harmonics are beyond the limit of {} (the fit costs (2K + 1)^2 per sample)",
-                        budget::MAX_HARMONICS
-                    ),
-                ));
-            }
-            (
-                Excitation::Sine(Sine {
-                    amplitude: a,
-                    frequency: f,
-                    phase: 0.0,
-                }),
-                settle + measure,
-                settle,
-                Some((f, harmonics)),
-            )
-        }
-        ExcitationKind::Chirp => {
-            let a = amplitude(None)?;
-            let f0 = c.non_negative(
-                "excitation.start_frequency",
-                c.required("excitation.start_frequency", e.start_frequency, k)?,
-            )?;
-            let f1 = c.non_negative(
-                "excitation.end_frequency",
-                c.required("excitation.end_frequency", e.end_frequency, k)?,
-            )?;
-            let d = c.positive(
-                "excitation.duration",
-                c.required("excitation.duration", e.duration, k)?,
-            )?;
-            let mut chirp = CompositeChirp::linear(a, f0, f1, d);
-            chirp.segments[0].taper = c.non_negative("excitation.taper", e.taper.unwrap_or(0.0))?;
-            (Excitation::Chirp(chirp), d + tail, measure_start, None)
-        }
-        ExcitationKind::CompositeChirp => {
-            let segs = e.segments.as_ref().ok_or_else(|| {
-                c.err(
-                    "excitation.segments",
-                    "is required for kind = \"composite-chirp\"",
-                )
-            })?;
-            if segs.is_empty() {
-                return Err(c.err("excitation.segments", "needs at least one segment"));
-            }
-            let mut out = Vec::new();
-            for (i, s) in segs.iter().enumerate() {
-                let f = |n: &str| format!("excitation.segments[{i}].{n}");
-                let start_time = c.non_negative(&f("start_time"), s.start_time)?;
-                let end_time = c.finite(&f("end_time"), s.end_time)?;
-                if end_time <= start_time {
-                    return Err(c.err(
-                        &f("end_time"),
-                        format!("must be after start_time ({start_time} s)"),
-                    ));
-                }
-                let taper = c.non_negative(&f("taper"), s.taper)?;
-                if 2.0 * taper > end_time - start_time {
-                    return Err(c.err(&f("taper"), "two tapers do not fit in the segment"));
-                }
-                out.push(ChirpSegment {
-                    amplitude: c.positive(&f("amplitude"), s.amplitude)?,
-                    start_time,
-                    end_time,
-                    start_frequency: c.non_negative(&f("start_frequency"), s.start_frequency)?,
-                    end_frequency: c.non_negative(&f("end_frequency"), s.end_frequency)?,
-                    taper,
-                });
-            }
-            let chirp = CompositeChirp { segments: out };
-            let d = chirp.duration();
-            (Excitation::Chirp(chirp), d + tail, measure_start, None)
-        }
-        ExcitationKind::PaperChirp => {
-            let scale = c.positive("excitation.time_scale", e.time_scale.unwrap_or(1.0))?;
-            let chirp = if e.sequential.unwrap_or(false) {
-                CompositeChirp::paper_sequential(amplitude(None)?, scale)
-            } else {
-                CompositeChirp::paper(amplitude(None)?, scale)
-            };
-            let d = chirp.duration();
-            (Excitation::Chirp(chirp), d + tail, measure_start, None)
-        }
-        ExcitationKind::Eusama => {
-            let d = c.positive("excitation.duration", e.duration.unwrap_or(25.0))?;
-            let chirp =
-                CompositeChirp::eusama(amplitude(Some(0.003))?, d, e.run_down.unwrap_or(false));
-            (Excitation::Chirp(chirp), d + tail, measure_start, None)
-        }
-        ExcitationKind::Iso8608 => {
-            let letter = e.class.as_deref().ok_or_else(|| {
-                c.err(
-                    "excitation.class",
-                    "is required for kind = \"iso8608\" (A..H)",
-                )
-            })?;
-            let class = RoadClass::from_letter(letter).ok_or_else(|| {
-                c.err(
-                    "excitation.class",
-                    format!("unknown ISO 8608 class \"{letter}\" (A..H)"),
-                )
-            })?;
-            let speed = c.positive(
-                "excitation.speed",
-                c.required("excitation.speed", e.speed, k)?,
-            )?;
-            let d = c.positive(
-                "excitation.duration",
-                c.required("excitation.duration", e.duration, k)?,
-            )?;
-            let n_min = c.positive(
-                "excitation.min_spatial_frequency",
-                e.min_spatial_frequency.unwrap_or(0.011),
-            )?;
-            let n_max = c.positive(
-                "excitation.max_spatial_frequency",
-                e.max_spatial_frequency.unwrap_or(2.83),
-            )?;
-            if n_max <= n_min {
-                return Err(c.err(
-                    "excitation.max_spatial_frequency",
-                    format!("must exceed min_spatial_frequency ({n_min} cycles/m)"),
-                ));
-            }
-            let harmonics = e.road_harmonics.unwrap_or(300);
-            if harmonics == 0 {
-                return Err(c.err("excitation.road_harmonics", "must be at least 1"));
-            }
-            if harmonics > budget::MAX_ROAD_HARMONICS {
-                return Err(c.err(
-                    "excitation.road_harmonics",
-                    format!(
-                        "{harmonics} harmonics are beyond the limit of {}",
-                        budget::MAX_ROAD_HARMONICS
-                    ),
-                ));
-            }
-            let road = RandomRoad::new(class, speed, n_min, n_max, harmonics, e.seed.unwrap_or(1));
-            (Excitation::Random(road), d, measure_start, None)
-        }
-        ExcitationKind::Multisine => {
-            let rms = amplitude(None)?;
-            let [lo, hi] = c.required("excitation.band", e.band, k)?;
-            c.non_negative("excitation.band", lo)?;
-            if !(hi > lo && hi.is_finite()) {
-                return Err(c.err(
-                    "excitation.band",
-                    format!("needs 0 <= lo < hi in Hz (got [{lo}, {hi}])"),
-                ));
-            }
-            let df = c.positive(
-                "excitation.resolution",
-                c.required("excitation.resolution", e.resolution, k)?,
-            )?;
-            let periods = e.periods.unwrap_or(2);
-            if periods == 0 {
-                return Err(c.err("excitation.periods", "must be at least 1"));
-            }
-            let transient = e.transient_periods.unwrap_or(1);
-            let realizations = e.realizations.unwrap_or(1).max(1) as u64;
-            let realization = e.realization.unwrap_or(0);
-            if realization >= realizations {
-                return Err(c.err(
-                    "excitation.realization",
-                    format!("{realization} is not below realizations = {realizations}"),
-                ));
-            }
-            let profile = match e.profile.as_deref() {
-                None => Profile::Flat,
-                Some(n) => Profile::from_name(n).ok_or_else(|| {
-                    c.err(
-                        "excitation.profile",
-                        format!("unknown profile \"{n}\" (flat, road)"),
-                    )
-                })?,
-            };
-            let grid = match e.lines.as_deref() {
-                None => LineGrid::All,
-                Some(n) => LineGrid::from_name(n).ok_or_else(|| {
-                    c.err(
-                        "excitation.lines",
-                        format!("unknown line grid \"{n}\" (all, odd, even, random-odd)"),
-                    )
-                })?,
-            };
-            let m = Multisine::new(
-                rms,
-                (lo, hi),
-                df,
-                grid,
-                profile,
-                e.seed.unwrap_or(1),
-                realization,
-            );
-            if m.lines.is_empty() {
-                return Err(c.err(
-                    "excitation.band",
-                    format!("holds no line of the grid at {df} Hz resolution"),
-                ));
-            }
-            if m.lines.len() > budget::MAX_ROAD_HARMONICS {
-                return Err(c.err(
-                    "excitation.resolution",
-                    format!(
-                        "{} lines are beyond the limit of {} sines in a road",
-                        m.lines.len(),
-                        budget::MAX_ROAD_HARMONICS
-                    ),
-                ));
-            }
-            let period = m.period();
-            let total = (transient + periods) as f64 * period;
-            (
-                Excitation::Multisine(m),
-                total,
-                transient as f64 * period,
-                None,
-            )
-        }
-    })
 }
 
 /// The implicit realization axis of a multisine of `realizations > 1`: appended to the file's

@@ -9,6 +9,7 @@ pub mod axis;
 pub mod budget;
 pub mod build;
 pub mod cars;
+mod excitation_plan;
 pub mod locate;
 pub mod spec;
 pub mod table_files;
