@@ -15,7 +15,7 @@
 use crate::error::{Error, Result};
 use crate::io;
 use crate::output::{npy, write_csv, write_string};
-use crate::plot::{self, BodePlot, LinePlot, Output, Series, XySeries};
+use crate::plot::{self, Band, BodePlot, LinePlot, Output, Series, XySeries};
 use crate::spectral::random_error;
 use crate::spectral::{cross_spectra, CrossSpectra, Frf, OptionError, WelchOptions, WelchRequest};
 use serde_json::json;
@@ -307,7 +307,16 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
         coh_points = coh_points.max(drawable(&f, &frf.coherence, false));
         let keep: Vec<usize> = (0..f.len()).filter(|&i| f[i] > 0.0).collect();
         let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<_>>();
-        bode.push(Series::new(format!("H1 {name}"), pick(&f), pick(&g1)).phase(pick(&p1)));
+        let text = if bode.is_empty() {
+            crate::run::figures::H1_BAND
+        } else {
+            ""
+        };
+        bode.push(
+            Series::new(format!("H1 {name}"), pick(&f), pick(&g1))
+                .phase(pick(&p1))
+                .band(Band::relative(text, &pick(&g1), &pick(&eps))),
+        );
         h1_random_error.push(eps);
         coh.push(XySeries::new(name.clone(), pick(&f), pick(&frf.coherence)));
     }

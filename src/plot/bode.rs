@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::axis::{data_range, Axis};
+use super::axis::{data_range, usable, Axis};
 use super::lines::value_axis;
 use super::{
     best_legend_corner, draw_legend, draw_mesh, draw_series, frame, save, segments, series_color,
@@ -24,6 +24,35 @@ pub struct Series {
     pub phase_rad: Option<Vec<f64>>,
     /// Line style.
     pub style: LineStyle,
+    /// Shaded bands about the gain, drawn under the curve in its colour (the first lightest).
+    pub bands: Vec<Band>,
+}
+
+/// A shaded band about a [`Series`]' gain, e.g. `|G| (1 ± ε)` for a relative error `ε`: its
+/// lower and upper gain at each of the series' frequencies, in the gain's unit.
+///
+/// A NaN bound leaves a gap; on a logarithmic gain axis a non-positive lower bound is drawn at
+/// the axis' lower end, and bounds beyond the axis (which the curves set, the bands widening
+/// it by at most a factor of 2) are drawn at its ends.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Band {
+    /// Legend text (empty: no legend entry).
+    pub label: String,
+    /// Lower gain at each frequency, same length as the series' `freq_hz`.
+    pub lower: Vec<f64>,
+    /// Upper gain at each frequency, same length as the series' `freq_hz`.
+    pub upper: Vec<f64>,
+}
+
+impl Band {
+    /// The band `gain · (1 ± rel)` of a relative error `rel` (1) at each point.
+    pub fn relative(label: impl Into<String>, gain: &[f64], rel: &[f64]) -> Self {
+        Band {
+            label: label.into(),
+            lower: gain.iter().zip(rel).map(|(g, e)| g * (1.0 - e)).collect(),
+            upper: gain.iter().zip(rel).map(|(g, e)| g * (1.0 + e)).collect(),
+        }
+    }
 }
 
 impl Series {
@@ -35,7 +64,14 @@ impl Series {
             gain,
             phase_rad: None,
             style: LineStyle::Solid,
+            bands: Vec::new(),
         }
+    }
+
+    /// Adds a shaded band about the gain.
+    pub fn band(mut self, band: Band) -> Self {
+        self.bands.push(band);
+        self
     }
 
     /// Adds the phase (radians).
@@ -121,6 +157,18 @@ impl Figure for BodePlot {
                     s.gain.len()
                 )));
             }
+            for (m, b) in s.bands.iter().enumerate() {
+                if b.lower.len() != s.freq_hz.len() || b.upper.len() != s.freq_hz.len() {
+                    return Err(DrawError::InvalidInput(format!(
+                        "{}, band {m} ({:?}): {} frequencies but {} lower and {} upper bounds",
+                        name(),
+                        b.label,
+                        s.freq_hz.len(),
+                        b.lower.len(),
+                        b.upper.len()
+                    )));
+                }
+            }
             gains.push(segments(&s.freq_hz, &s.gain, true, self.log_gain));
             let ph = match &s.phase_rad {
                 Some(p) if p.len() != s.freq_hz.len() => {
@@ -154,7 +202,30 @@ impl Figure for BodePlot {
         let (flo, fhi) = data_range(gain_pts().chain(phase_pts()).map(|p| p.0), true)
             .expect("non-empty: checked above");
         let x = Axis::frequency(flo, fhi, true).with_suffix(" Hz");
-        let y = value_axis(gain_pts().map(|p| p.1), self.log_gain);
+        // the bands widen the gain axis by at most a factor of 2 about their curve
+        let band_ends: Vec<f64> = self
+            .series
+            .iter()
+            .flat_map(|s| {
+                s.bands.iter().flat_map(move |b| {
+                    (0..s.freq_hz.len()).flat_map(move |i| {
+                        let g = s.gain[i];
+                        let ok = usable(s.freq_hz[i], true) && usable(g, self.log_gain);
+                        let lo = if b.lower[i] > 0.0 || !self.log_gain {
+                            b.lower[i].max(0.5 * g)
+                        } else {
+                            0.5 * g
+                        };
+                        let ends = [lo, b.upper[i].min(2.0 * g)];
+                        ends.into_iter().filter(move |_| ok)
+                    })
+                })
+            })
+            .collect();
+        let y = value_axis(
+            gain_pts().map(|p| p.1).chain(band_ends.iter().copied()),
+            self.log_gain,
+        );
 
         let theme = Theme::for_area(area);
         let body = frame(area, &self.title, &theme)?;
@@ -185,6 +256,17 @@ impl Figure for BodePlot {
             grid: true,
         };
         draw_mesh(&mut gain_chart, &x, &y, spec, &theme)?;
+        // bands under every curve, each labelled after its curve in the legend
+        for (i, s) in self.series.iter().enumerate() {
+            for (m, b) in s.bands.iter().enumerate() {
+                let fill = band_fill(i, m);
+                gain_chart.draw_series(
+                    band_polygons(&s.freq_hz, b, &y)
+                        .into_iter()
+                        .map(|p| Polygon::new(p, fill)),
+                )?;
+            }
+        }
         for (i, (s, segs)) in self.series.iter().zip(&gains).enumerate() {
             draw_series(
                 &mut gain_chart,
@@ -194,6 +276,21 @@ impl Figure for BodePlot {
                 &s.label,
                 &theme,
             )?;
+            for (m, b) in s
+                .bands
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| !b.label.is_empty())
+            {
+                let fill = band_fill(i, m);
+                let l = theme.line as i32;
+                gain_chart
+                    .draw_series(std::iter::empty::<Polygon<(f64, f64)>>())?
+                    .label(b.label.as_str())
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 4 * l), (x + 14 * l, y + 4 * l)], fill)
+                    });
+            }
         }
         let any_label = self.series.iter().any(|s| !s.label.is_empty());
         let corner = best_legend_corner(&x, &y, gain_pts().copied());
@@ -233,6 +330,42 @@ impl Figure for BodePlot {
         }
         Ok(())
     }
+}
+
+/// The fill of band `m` of series `i`: its colour, the first band lightest.
+fn band_fill(i: usize, m: usize) -> ShapeStyle {
+    series_color(i).mix(if m == 0 { 0.2 } else { 0.4 }).filled()
+}
+
+/// The closed outlines of `b` over `f` (Hz): one per run of points with finite bounds, the
+/// upper bound forward and the lower back, clamped to the gain axis `y`.
+fn band_polygons(f: &[f64], b: &Band, y: &Axis) -> Vec<Vec<(f64, f64)>> {
+    let (ylo, yhi) = y.bounds();
+    let mut out = Vec::new();
+    let mut run: Vec<(f64, f64, f64)> = Vec::new();
+    let mut flush = |run: &mut Vec<(f64, f64, f64)>| {
+        if run.len() > 1 {
+            let mut p: Vec<(f64, f64)> = run.iter().map(|&(f, _, hi)| (f, hi)).collect();
+            p.extend(run.iter().rev().map(|&(f, lo, _)| (f, lo)));
+            out.push(p);
+        }
+        run.clear();
+    };
+    for i in 0..f.len() {
+        let (lo, hi) = (b.lower[i], b.upper[i]);
+        if usable(f[i], true) && !lo.is_nan() && !hi.is_nan() && hi >= lo {
+            let lo = if y.is_log() && lo <= 0.0 {
+                ylo
+            } else {
+                lo.clamp(ylo, yhi)
+            };
+            run.push((f[i], lo, hi.clamp(ylo, yhi)));
+        } else {
+            flush(&mut run);
+        }
+    }
+    flush(&mut run);
+    out
 }
 
 /// Removes ±360° jumps between neighbouring points (like numpy's `unwrap`),

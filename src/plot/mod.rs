@@ -44,7 +44,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-pub use bode::{bode, BodePlot, Series};
+pub use bode::{bode, Band, BodePlot, Series};
 pub use colormap::{series_color, viridis, viridis_rgb, PALETTE};
 pub use error::{DrawError, PlotError};
 pub use heatmap::{heatmap, HeatMap, Outline};

@@ -53,6 +53,8 @@ pub struct Bla {
     pub shape: Vec<usize>,
     /// Realizations averaged.
     pub realizations: usize,
+    /// The variants of each grid point (row-major over `shape`), realization by realization.
+    pub variants: Vec<Vec<usize>>,
     /// One per reported response.
     pub responses: Vec<BlaResponse>,
 }
@@ -106,6 +108,15 @@ pub fn of_run(file: &SweepFile, res: &SweepResults) -> Option<Bla> {
             })
             .collect()
     };
+    let variants: Vec<Vec<usize>> = (0..points)
+        .map(|g| {
+            if file.axes.is_empty() {
+                vec![0]
+            } else {
+                members(g)
+            }
+        })
+        .collect();
     let nan = Complex64::new(f64::NAN, f64::NAN);
     let responses = (0..res.responses.len())
         .map(|k| {
@@ -116,7 +127,7 @@ pub fn of_run(file: &SweepFile, res: &SweepResults) -> Option<Bla> {
                 std: vec![],
             };
             for g in 0..points {
-                let m = members(g);
+                let m = &variants[g];
                 let mut bla = vec![nan; nl];
                 let mut dist = vec![f64::NAN; nl];
                 let mut noise = vec![f64::NAN; nl];
@@ -167,6 +178,7 @@ pub fn of_run(file: &SweepFile, res: &SweepResults) -> Option<Bla> {
         frequency,
         shape,
         realizations: r,
+        variants,
         responses,
     })
 }

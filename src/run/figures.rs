@@ -6,7 +6,9 @@ use super::validation::Validation;
 use super::SweepResults;
 use crate::analytic::{self, LinearQuarterCar};
 use crate::error::Result;
-use crate::plot::{self, BodePlot, Format, HeatMap, LinePlot, LineStyle, Output, Series, XySeries};
+use crate::plot::{
+    self, Band, BodePlot, Format, HeatMap, LinePlot, LineStyle, Output, Series, XySeries,
+};
 use crate::sweep::SweepFile;
 use std::path::Path;
 
@@ -68,30 +70,43 @@ pub fn write(
         )
     };
     let name = &file.spec.name;
-    // Welch FRFs, overlaid per response.
+    // Welch FRFs, overlaid per response: the BLA with its distortion band for a multisine,
+    // H1 with its random-error band otherwise.
     let with_spectra: Vec<usize> = (0..res.variants.len())
         .filter(|&i| res.variants[i].spectra.is_some())
         .collect();
-    if !with_spectra.is_empty() {
+    let bla = super::bla::of_run(file, res);
+    if let Some(b) = &bla {
+        for (k, r) in res.responses.iter().enumerate() {
+            record(plot::bode(
+                out(&format!("bode_{}", r.name())),
+                &bla_bode(file, res, b, k),
+            )?);
+        }
+    } else if !with_spectra.is_empty() {
         let pick: Vec<usize> = spread(with_spectra.len(), MAX_OVERLAY)
             .into_iter()
             .map(|k| with_spectra[k])
             .collect();
         for (k, r) in res.responses.iter().enumerate() {
             let mut series = Vec::new();
-            for &i in &pick {
+            for (n, &i) in pick.iter().enumerate() {
                 let s = res.variants[i]
                     .spectra
                     .as_ref()
                     .expect("picked with spectra");
-                series.push(
-                    Series::new(
-                        format!("H1, {}", label(file, i)),
-                        s.freqs.clone(),
-                        s.h1[k].iter().map(|h| h.norm()).collect(),
-                    )
-                    .phase(s.h1[k].iter().map(|h| h.arg()).collect()),
-                );
+                let gain: Vec<f64> = s.h1[k].iter().map(|h| h.norm()).collect();
+                let mut curve = Series::new(
+                    format!("H1, {}", label(file, i)),
+                    s.freqs.clone(),
+                    gain.clone(),
+                )
+                .phase(s.h1[k].iter().map(|h| h.arg()).collect());
+                if let Some(eps) = h1_random_error(res, i, k) {
+                    let text = if n == 0 { H1_BAND } else { "" };
+                    curve = curve.band(Band::relative(text, &gain, &eps));
+                }
+                series.push(curve);
             }
             let first = res.variants[pick[0]].spectra.as_ref().expect("picked");
             let f: Vec<f64> = first.freqs.iter().copied().filter(|&f| f > 0.0).collect();
@@ -106,6 +121,8 @@ pub fn write(
                 &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
             )?);
         }
+    }
+    if !with_spectra.is_empty() {
         let s = first_spectra(res, &with_spectra);
         let series = res
             .responses
@@ -300,6 +317,100 @@ pub fn write(
     }
     let _ = validation;
     Ok(written)
+}
+
+/// The legend entry of the H1 random-error band (drawn about every H1 curve in its colour).
+pub const H1_BAND: &str = "±ε: random error of |H1| (each curve)";
+
+/// The legend entry of the BLA's distortion band (drawn about every BLA curve in its colour).
+pub const DISTORTION_BAND: &str = "±σ_s/|G|: nonlinear distortion level (each curve)";
+
+/// The legend entry of the BLA's noise band, drawn where the noise is at least
+/// [`NOISE_BAND_MIN`] somewhere.
+pub const NOISE_BAND: &str = "±noise level of the BLA (each curve)";
+
+/// The smallest relative noise level (1) worth a band: below it the band is thinner than the
+/// curve on a logarithmic gain axis.
+pub const NOISE_BAND_MIN: f64 = 0.01;
+
+/// Bendat and Piersol's normalized random error of `|H1|` of variant `i`, response `k`, at
+/// each bin ([`crate::spectral::random_error`]); `None` without spectra or Welch options.
+fn h1_random_error(res: &SweepResults, i: usize, k: usize) -> Option<Vec<f64>> {
+    use crate::spectral::random_error;
+    let s = res.variants[i].spectra.as_ref()?;
+    let sp = res.plans.get(i)?.spectral.as_ref()?;
+    let n_d = random_error::effective_averages(&sp.options, s.segments);
+    Some(
+        s.coherence[k]
+            .iter()
+            .map(|&c| random_error::h1_random_error(c, n_d))
+            .collect(),
+    )
+}
+
+/// The Bode plot of the BLA of response `k`: at most [`MAX_OVERLAY`] grid points, each with its
+/// distortion band (when there are realizations to tell it) and its noise band (when it is
+/// visible), and the analytic FRF of a linear car at the lines.
+fn bla_bode(file: &SweepFile, res: &SweepResults, b: &super::bla::Bla, k: usize) -> BodePlot {
+    let r = res.responses[k];
+    let x = &b.responses[k];
+    let mut series = Vec::new();
+    let mut labelled = (false, false);
+    for g in spread(b.variants.len(), MAX_OVERLAY) {
+        let gain: Vec<f64> = x.bla[g].iter().map(|h| h.norm()).collect();
+        let text = bla_label(file, b.variants[g][0]);
+        let mut curve = Series::new(
+            if text.is_empty() {
+                "BLA".to_string()
+            } else {
+                format!("BLA, {text}")
+            },
+            b.frequency.clone(),
+            gain.clone(),
+        )
+        .phase(x.bla[g].iter().map(|h| h.arg()).collect());
+        if x.distortion[g].iter().any(|d| d.is_finite()) {
+            let text = if labelled.0 { "" } else { DISTORTION_BAND };
+            labelled.0 = true;
+            curve = curve.band(Band::relative(text, &gain, &x.distortion[g]));
+        }
+        if x.noise[g].iter().any(|&n| n >= NOISE_BAND_MIN) {
+            let text = if labelled.1 { "" } else { NOISE_BAND };
+            labelled.1 = true;
+            curve = curve.band(Band::relative(text, &gain, &x.noise[g]));
+        }
+        series.push(curve);
+    }
+    let first = b
+        .variants
+        .first()
+        .and_then(|m| m.first())
+        .copied()
+        .unwrap_or(0);
+    series.extend(analytic_series(
+        &res.plans[first].car,
+        r,
+        b.frequency.clone(),
+    ));
+    let title = format!(
+        "{}: BLA of {}, {} realization{}",
+        file.spec.name,
+        r.name(),
+        b.realizations,
+        if b.realizations == 1 { "" } else { "s" }
+    );
+    BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series)
+}
+
+/// Variant `i`'s legend entry without the realization axis (empty when no other axis).
+fn bla_label(file: &SweepFile, i: usize) -> String {
+    file.axes
+        .iter()
+        .zip(file.parameters(i))
+        .filter(|(a, _)| a.parameter != crate::sweep::build::REALIZATION_AXIS)
+        .map(|(a, v)| super::names::assignment(&a.parameter, v))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// A design note for figures of a chirp whose parts overlap in time (the paper's three-part
