@@ -12,12 +12,14 @@
 //!   `σ = min ζ ω_n`, is below a hundredth of the target (the residue of the start-up transient in
 //!   the measured period is then below the target at every line);
 //! - one measured period for a linear car (the simulation has no noise, so one period is
-//!   exact); two periods and eight realizations for a nonlinear one, whose BLA carries a
-//!   standard error `σ_s / √R` from its distortion level `σ_s`: `R ≥ (σ_s / REL)²`.
+//!   exact); two periods for a nonlinear one, whose BLA carries a standard error `σ_s / √R`
+//!   from its distortion level `σ_s`: `R ≥ (σ_s / REL)²`, with `σ_s` measured by a pilot run of
+//!   the design on the file's own car ([`super::design_pilot`]) and `R` written into the file.
 //!
 //! The predicted error is `e^{-σ n_t T}` plus RK4's relative error at the top line,
-//! `(ω h)⁴ / 120` (`h` the time step). A chirp needs a tail, overlap and a resolution that
-//! resolves the same bandwidths and is never cheaper here, so the designer writes multisines.
+//! `(ω h)⁴ / 120` (`h` the time step). The chirp alternative ([`chirp_alternative`]) is sized
+//! for the same target on the same linearised car and reported beside it; it is never cheaper
+//! here, so the designer writes multisines.
 
 use crate::analytic::{natural_modes, LinearQuarterCar};
 use crate::error::{Error, Result};
@@ -56,6 +58,10 @@ pub struct Design {
     pub duration: f64,
     /// Predicted worst relative FRF error at the lines (1).
     pub predicted_error: f64,
+    /// The chirp that would reach the same target on the same linearised car.
+    pub chirp: ChirpAlternative,
+    /// The pilot run that sized the realizations (nonlinear cars only).
+    pub pilot: Option<super::design_pilot::Pilot>,
     /// The new file's text.
     pub text: String,
     /// What the user should know.
@@ -126,20 +132,25 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
         .map(|m| m.damping_ratio.min(1.0) * std::f64::consts::TAU * m.undamped_freq_hz)
         .fold(f64::INFINITY, f64::min);
     let transient_periods = ((100.0 / target).ln() / (sigma * period)).ceil().max(1.0) as usize;
-    let (periods, realizations) = if exact.is_some() { (1, 1) } else { (2, 8) };
+    let periods = if exact.is_some() { 1 } else { 2 };
     let duration = (transient_periods + periods) as f64 * period;
     let rk4 = (std::f64::consts::TAU * band.1 * plan.dt).powi(4) / 120.0;
     let predicted_error = (-sigma * transient_periods as f64 * period).exp() + rk4;
-    let mut notes = vec![];
+    let chirp = chirp_alternative(bandwidth, sigma, target, band);
+    let mut notes = vec![format!(
+        "chirp alternative for the same target: a linear chirp at {:.3e} Hz/s ({:.1} s over the band, \
+         Hann segments of {:.1} s for a resolution bias of {target} at the narrowest half-power \
+         bandwidth {bandwidth:.3} Hz, 50 % overlap) and a {:.2} s tail: {:.1} s simulated against the \
+         multisine's {duration:.1} s; the multisine is written",
+        chirp.rate_hz_per_s, chirp.sweep_seconds, chirp.segment_seconds, chirp.tail_seconds,
+        chirp.duration
+    )];
     if exact.is_none() {
         notes.push(format!(
             "the car is nonlinear: linearised about static equilibrium (spring {:.0} N/m, damper {:.0} N s/m); \
-             the BLA's standard error is σ_s/√R for a distortion level σ_s (the run's distortion_*.npy): \
-             reaching {target} needs R ≥ (σ_s/{target})², e.g. R = {} at σ_s = 1 %; the file runs 8 realizations, \
-             raise excitation.realizations after reading σ_s",
-            linear.spring_rate,
-            linear.damping,
-            ((0.01 / target).powi(2)).ceil()
+             the BLA's standard error is σ_s/√R for a distortion level σ_s, so reaching {target} \
+             needs R ≥ (σ_s/{target})²",
+            linear.spring_rate, linear.damping,
         ));
     }
     // the copy: the excitation replaced, [spectral] dropped (the multisine sets its own), axes
@@ -159,7 +170,7 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
         "transient_periods".into(),
         (transient_periods as i64).into(),
     );
-    e.insert("realizations".into(), (realizations as i64).into());
+    e.insert("realizations".into(), 1i64.into());
     e.insert("seed".into(), 1i64.into());
     e.insert("profile".into(), "flat".into());
     e.insert("lines".into(), "all".into());
@@ -182,8 +193,49 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
     let name = format!("{}-designed", file.spec.name);
     t.insert("name".into(), name.clone().into());
     t.insert("output".into(), format!("out/{name}").into());
-    let body =
-        toml::to_string(&t).map_err(|e| Error::Other(format!("writing the designed file: {e}")))?;
+    let with_realizations = |r: usize| -> Result<String> {
+        let mut t = t.clone();
+        if let Some(toml::Value::Table(e)) = t.get_mut("excitation") {
+            e.insert("realizations".into(), (r as i64).into());
+        }
+        toml::to_string(&t).map_err(|e| Error::Other(format!("writing the designed file: {e}")))
+    };
+    // a nonlinear car: a pilot of a few realizations on the file's own car sizes R
+    let pilot = if exact.is_none() {
+        let text = with_realizations(super::design_pilot::PILOT_REALIZATIONS)?;
+        let pilot_file = SweepFile::parse(&name, &text)?;
+        let p = super::design_pilot::run(&pilot_file, target)?;
+        notes.push(format!(
+            "pilot: {} realization(s) of the design on the file's nonlinear car ({} variant(s), \
+             {:.1} s simulated in {:.2} s wall): worst distortion level σ_s/|G| = {:.3} \
+             ({} at {} Hz), so R = ⌈({:.3}/{target})²⌉ = {}{}; the file runs {} realizations \
+             (BLA standard error ≤ {:.2e} if the pilot's σ_s holds)",
+            p.realizations,
+            p.variants,
+            p.simulated_seconds,
+            p.wall_seconds,
+            p.worst_distortion,
+            p.worst_response,
+            p.worst_frequency_hz,
+            p.worst_distortion,
+            p.needed,
+            if p.capped() {
+                format!(
+                    ", capped at {} (the most the designer writes)",
+                    super::design_pilot::MAX_REALIZATIONS
+                )
+            } else {
+                String::new()
+            },
+            p.written,
+            p.predicted_bla_error
+        ));
+        Some(p)
+    } else {
+        None
+    };
+    let realizations = pilot.as_ref().map_or(1, |p| p.written);
+    let body = with_realizations(realizations)?;
     let text = format!(
         "# Written by `frfsweep design-excitation {} --target {target} --band {},{}`: a flat multisine\n\
          # at {resolution} Hz ({period} s period), {transient_periods} transient + {periods} measured period(s), \
@@ -201,9 +253,51 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
         realizations,
         duration,
         predicted_error,
+        chirp,
+        pilot,
         text,
         notes,
     })
+}
+
+/// A linear chirp sized for the same target on the same linearised car (what the designer
+/// compares the multisine with).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChirpAlternative {
+    /// Hann segment length (s): its noise bandwidth `B_e = 1.5 / T_s` keeps the resolution bias
+    /// `(B_e / B_r)² / 3` at the narrowest half-power bandwidth `B_r` at the target.
+    pub segment_seconds: f64,
+    /// Sweep rate (Hz/s): one narrowest half-power bandwidth per segment, `B_r / T_s`.
+    pub rate_hz_per_s: f64,
+    /// Time to sweep the band (s).
+    pub sweep_seconds: f64,
+    /// Tail at rest after the sweep (s): the slowest free decay `e^{-σ t}` down to the target.
+    pub tail_seconds: f64,
+    /// Simulated time, sweep and tail (s).
+    pub duration: f64,
+}
+
+/// The chirp for a worst relative error `target` (1) over `band` (Hz) on a car whose narrowest
+/// half-power bandwidth is `bandwidth` (Hz) and slowest decay rate `sigma` (1/s). The record's
+/// random error (Bendat and Piersol) is zero on the noise-free linearised car, so 50 % overlap
+/// (Welch's usual) only adds averages; the sweep rate and the segment set the cost.
+pub fn chirp_alternative(
+    bandwidth: f64,
+    sigma: f64,
+    target: f64,
+    band: (f64, f64),
+) -> ChirpAlternative {
+    let segment_seconds = 1.5 / (bandwidth * (3.0 * target).sqrt());
+    let rate_hz_per_s = bandwidth / segment_seconds;
+    let sweep_seconds = (band.1 - band.0) / rate_hz_per_s;
+    let tail_seconds = (1.0 / target).ln() / sigma;
+    ChirpAlternative {
+        segment_seconds,
+        rate_hz_per_s,
+        sweep_seconds,
+        tail_seconds,
+        duration: sweep_seconds + segment_seconds + tail_seconds,
+    }
 }
 
 /// Loads `o.input`, designs, and writes the new file to `o.out` (atomically).

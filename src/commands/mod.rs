@@ -4,6 +4,7 @@
 pub mod analytic;
 pub mod compare;
 pub mod design_excitation;
+pub mod design_pilot;
 pub mod estimate;
 pub mod merge;
 
