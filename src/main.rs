@@ -144,7 +144,7 @@ enum Command {
         #[arg(long)]
         target: f64,
         /// Band LO,HI (Hz).
-        #[arg(long, value_delimiter = ',', num_args = 2)]
+        #[arg(long, value_delimiter = ',', required = true)]
         band: Vec<f64>,
         /// The new sweep file.
         #[arg(long)]
@@ -547,6 +547,13 @@ fn real_main() -> Result<()> {
             band,
             out,
         } => {
+            if band.len() != 2 {
+                return Err(frfsweep::Error::InvalidOption {
+                    option: "--band".into(),
+                    reason: format!("needs LO,HI in Hz (got {} value(s))", band.len()),
+                }
+                .into());
+            }
             let d = frfsweep::commands::design_excitation::run(
                 &frfsweep::commands::design_excitation::DesignOptions {
                     input: file,
@@ -559,7 +566,8 @@ fn real_main() -> Result<()> {
                 eprintln!("note: {n}");
             }
             println!(
-                "multisine at {} Hz: {} transient + {} measured period(s) x {} realization(s) = {} s simulated                  per realization; predicted worst relative FRF error {:.2e}; wrote {}",
+                "multisine at {:.6} Hz: {} transient + {} measured period(s) x {} realization(s) = {:.3} s \
+                 simulated per realization; predicted worst relative FRF error {:.2e}; wrote {}",
                 d.resolution,
                 d.transient_periods,
                 d.periods,

@@ -208,8 +208,9 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
         notes.push(format!(
             "pilot: {} realization(s) of the design on the file's nonlinear car ({} variant(s), \
              {:.1} s simulated in {:.2} s wall): worst distortion level σ_s/|G| = {:.3} \
-             ({} at {} Hz), so R = ⌈({:.3}/{target})²⌉ = {}{}; the file runs {} realizations \
-             (BLA standard error ≤ {:.2e} if the pilot's σ_s holds)",
+             ({} at {:.3} Hz), so R = ⌈({:.3}/{target})²⌉ = {}{}; the file runs {} realizations \
+             (BLA standard error ≤ {:.2e} if the pilot's σ_s holds; at the median line and \
+             response σ_s/|G| = {:.3}, which alone would need R = {})",
             p.realizations,
             p.variants,
             p.simulated_seconds,
@@ -228,7 +229,9 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
                 String::new()
             },
             p.written,
-            p.predicted_bla_error
+            p.predicted_bla_error,
+            p.median_distortion,
+            ((p.median_distortion / target).powi(2).ceil() as usize).max(2)
         ));
         Some(p)
     } else {

@@ -31,6 +31,9 @@ pub struct Pilot {
     pub wall_seconds: f64,
     /// Worst distortion level `σ_s / |G_BLA|` over the lines, responses and grid points (1).
     pub worst_distortion: f64,
+    /// Median distortion level over the lines, responses and grid points (1): what a typical
+    /// line needs, beside the worst.
+    pub median_distortion: f64,
     /// The response of the worst line.
     pub worst_response: String,
     /// The worst line (Hz).
@@ -66,15 +69,21 @@ pub fn run(file: &SweepFile, target: f64) -> Result<Pilot> {
         crate::Error::Other("the pilot run of the designed multisine has no BLA".into())
     })?;
     let mut worst = (0.0f64, String::new(), f64::NAN);
+    let mut all = Vec::new();
     for (r, x) in res.responses.iter().zip(&b.responses) {
         for point in &x.distortion {
             for (j, &d) in point.iter().enumerate() {
+                if d.is_finite() {
+                    all.push(d);
+                }
                 if d.is_finite() && d > worst.0 {
                     worst = (d, r.name().to_string(), b.frequency[j]);
                 }
             }
         }
     }
+    all.sort_by(f64::total_cmp);
+    let median_distortion = all.get(all.len() / 2).copied().unwrap_or(f64::NAN);
     let needed = ((worst.0 / target).powi(2).ceil() as usize).max(2);
     let written = needed.min(MAX_REALIZATIONS);
     Ok(Pilot {
@@ -83,6 +92,7 @@ pub fn run(file: &SweepFile, target: f64) -> Result<Pilot> {
         simulated_seconds,
         wall_seconds,
         worst_distortion: worst.0,
+        median_distortion,
         worst_response: worst.1,
         worst_frequency_hz: worst.2,
         needed,
