@@ -176,6 +176,91 @@ fn bla_distortion_grows_with_amplitude_and_matches_the_describing_function() {
     }
 }
 
+/// The paper car's `[vehicle]`..`[tire]` text and its `[outputs]` table with npy only.
+fn paper_car_and_outputs() -> (String, String) {
+    let text = std::fs::read_to_string("sweeps/paper-nonlinear.toml").unwrap();
+    let (head, rest) = text.split_at(text.find("[excitation]").unwrap());
+    let outputs = rest[rest.find("[outputs]").unwrap()..]
+        .replace("histogram = { bins = 60, min = -0.12, max = 0.12 }", "")
+        .replace(
+            "formats = [\"npy\", \"csv\", \"png\", \"svg\"]",
+            "formats = [\"npy\"]",
+        );
+    (head.to_string(), outputs)
+}
+
+/// Must-show 3, the fair comparison: the BLA depends on the input's power spectrum (Pintelon
+/// and Schoukens, sec. 3.4), so a sine's describing function is matched by a multisine whose
+/// power sits where the sine's does: a narrow-band multisine of the same RMS, lines
+/// `f ± 0.2 Hz` at 0.1 Hz (five lines, a 10 s period, 1 transient + 2 measured periods,
+/// 8 realizations). At 2 Hz, where the flat 1-10 Hz multisine's BLA is 0.51-0.53 off the
+/// describing function (its damper velocity is set by its upper lines), the narrow-band BLA is
+/// within 0.03-0.12 of it, inside twice the distortion level the run reports at every line
+/// (2, 5, 8 Hz), amplitude (1, 10 mm RMS) and response. What is left is the difference between
+/// a Gaussian-like input (Rayleigh envelope) and a constant-amplitude sine, which the
+/// distortion level measures.
+#[test]
+fn narrow_band_bla_matches_the_describing_function_within_the_distortion_level() {
+    let (head, outputs) = paper_car_and_outputs();
+    let rms = [0.001, 0.01];
+    let lines = [2.0, 5.0, 8.0];
+    let amps: Vec<String> = rms.iter().map(|a| format!("{}", a * 2f64.sqrt())).collect();
+    let fs: Vec<String> = lines.iter().map(|f| format!("{f}")).collect();
+    let df_file = SweepFile::parse(
+        "df.toml",
+        &format!(
+            "{head}\n[excitation]\nkind = \"stepped-sine\"\namplitude = 0.001\nfrequency = 1.0\n\
+             settle_cycles = 20\nmeasure_cycles = 10\n\n[integration]\ndt = 0.00025\noutput_rate = 250.0\n\n\
+             [[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [{}]\n\n\
+             [[axis]]\nparameter = \"excitation.frequency\"\nvalues = [{}]\n\n{outputs}",
+            amps.join(", "),
+            fs.join(", ")
+        ),
+    )
+    .unwrap();
+    let df = run::simulate(&df_file, &common::quiet()).unwrap();
+    let values: Vec<String> = rms.iter().map(|a| format!("{a}")).collect();
+    for (i, &f) in lines.iter().enumerate() {
+        let text = format!(
+            "{head}\n[excitation]\nkind = \"multisine\"\namplitude = 0.001\nband = [{}, {}]\n\
+             resolution = 0.1\nperiods = 2\ntransient_periods = 1\nrealizations = 8\nseed = 7\n\n\
+             [integration]\ndt = 0.00025\noutput_rate = 250.0\n\n\
+             [[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [{}]\n\n{outputs}",
+            f - 0.2,
+            f + 0.2,
+            values.join(", ")
+        );
+        let file = SweepFile::parse("narrow.toml", &text).unwrap();
+        let res = run::simulate(&file, &common::quiet()).unwrap();
+        let b = bla::of_run(&file, &res).unwrap();
+        assert_eq!(b.frequency.len(), 5);
+        let j = b
+            .frequency
+            .iter()
+            .position(|&x| (x - f).abs() < 1e-6)
+            .unwrap();
+        for (k, r) in res.responses.iter().enumerate() {
+            let x = &b.responses[k];
+            for (a, &amp) in rms.iter().enumerate() {
+                let g = x.bla[a][j];
+                let d = df.variants[a * lines.len() + i].frf[k];
+                let diff = (g - d).norm() / g.norm();
+                eprintln!(
+                    "{} rms {amp} m, {f} Hz: narrow-band BLA against DF {diff:.3} (distortion {:.3})",
+                    r.name(),
+                    x.distortion[a][j]
+                );
+                assert!(
+                    diff < 2.0 * x.distortion[a][j],
+                    "{} at {amp} m, {f} Hz: narrow-band BLA and DF differ by {diff}, distortion {}",
+                    r.name(),
+                    x.distortion[a][j]
+                );
+            }
+        }
+    }
+}
+
 /// Must-show 2: `design-excitation --target 0.001 --band 0.5,25` on the paper's linear car
 /// writes a file whose run meets 0.1 % at every line of the band, in less simulated time than
 /// the paper's 580 s chirp.
