@@ -351,15 +351,14 @@ fn band_polygons(f: &[f64], b: &Band, y: &Axis) -> Vec<Vec<(f64, f64)>> {
         }
         run.clear();
     };
-    for i in 0..f.len() {
-        let (lo, hi) = (b.lower[i], b.upper[i]);
-        if usable(f[i], true) && !lo.is_nan() && !hi.is_nan() && hi >= lo {
+    for ((&f, &lo), &hi) in f.iter().zip(&b.lower).zip(&b.upper) {
+        if usable(f, true) && !lo.is_nan() && !hi.is_nan() && hi >= lo {
             let lo = if y.is_log() && lo <= 0.0 {
                 ylo
             } else {
                 lo.clamp(ylo, yhi)
             };
-            run.push((f[i], lo, hi.clamp(ylo, yhi)));
+            run.push((f, lo, hi.clamp(ylo, yhi)));
         } else {
             flush(&mut run);
         }

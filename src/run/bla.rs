@@ -126,8 +126,7 @@ pub fn of_run(file: &SweepFile, res: &SweepResults) -> Option<Bla> {
                 noise: vec![],
                 std: vec![],
             };
-            for g in 0..points {
-                let m = &variants[g];
+            for m in &variants {
                 let mut bla = vec![nan; nl];
                 let mut dist = vec![f64::NAN; nl];
                 let mut noise = vec![f64::NAN; nl];
