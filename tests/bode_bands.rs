@@ -3,6 +3,7 @@
 //! hold the band's polygon and its legend entry, not only exist.
 
 mod common;
+use common::ReplaceOnce;
 
 use frfsweep::run::figures::{DISTORTION_BAND, H1_BAND};
 use frfsweep::sweep::SweepFile;
@@ -40,12 +41,12 @@ fn multisine_run_bode_draws_the_bla_with_its_distortion_band() {
     // the nonlinear BLA map at one amplitude, two realizations, SVG figures
     let text = std::fs::read_to_string("sweeps/multisine-bla-map.toml")
         .unwrap()
-        .replace("realizations = 8", "realizations = 2")
-        .replace(
+        .replace_once("realizations = 8", "realizations = 2")
+        .replace_once(
             "values = [0.001, 0.003, 0.01, 0.03]",
             "values = [0.003, 0.01]",
         )
-        .replace("formats = [\"npy\"]", "formats = [\"npy\", \"svg\"]");
+        .replace_once("formats = [\"npy\"]", "formats = [\"npy\", \"svg\"]");
     let file = SweepFile::parse("bla-bands.toml", &text).unwrap();
     let out = run_into(&file, dir.path());
     for r in ["sprung_acceleration", "suspension_deflection", "tire_force"] {

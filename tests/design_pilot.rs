@@ -3,6 +3,7 @@
 //! written design's own first realizations on the file's car.
 
 mod common;
+use common::ReplaceOnce;
 
 use frfsweep::commands::design_excitation;
 use frfsweep::commands::design_pilot::{MAX_REALIZATIONS, PILOT_REALIZATIONS};
@@ -42,7 +43,7 @@ fn nonlinear_design_writes_the_realizations_its_pilot_needs() {
     assert_eq!(written.spec.excitation.realizations, Some(p.written));
     let again = SweepFile::parse(
         "again.toml",
-        &d.text.replace(
+        &d.text.replace_once(
             &format!("realizations = {}", p.written),
             &format!("realizations = {PILOT_REALIZATIONS}"),
         ),

@@ -3,6 +3,7 @@
 //! against the stepped-sine describing function.
 
 mod common;
+use common::ReplaceOnce;
 
 use frfsweep::run::{self, bla, validation};
 use frfsweep::sweep::SweepFile;
@@ -53,8 +54,8 @@ fn nonlinear_multisine(rms: &[f64], car: Option<&str>) -> SweepFile {
     };
     let outputs = &rest[rest.find("[outputs]").unwrap()..];
     let outputs = outputs
-        .replace("histogram = { bins = 60, min = -0.12, max = 0.12 }", "")
-        .replace(
+        .replace_once("histogram = { bins = 60, min = -0.12, max = 0.12 }", "")
+        .replace_once(
             "formats = [\"npy\", \"csv\", \"png\", \"svg\"]",
             "formats = [\"npy\"]",
         );
@@ -115,8 +116,8 @@ fn bla_distortion_grows_with_amplitude_and_matches_the_describing_function() {
     let df_text = std::fs::read_to_string("sweeps/paper-nonlinear.toml").unwrap();
     let (head, rest) = df_text.split_at(df_text.find("[excitation]").unwrap());
     let outputs = rest[rest.find("[outputs]").unwrap()..]
-        .replace("histogram = { bins = 60, min = -0.12, max = 0.12 }", "")
-        .replace(
+        .replace_once("histogram = { bins = 60, min = -0.12, max = 0.12 }", "")
+        .replace_once(
             "formats = [\"npy\", \"csv\", \"png\", \"svg\"]",
             "formats = [\"npy\"]",
         );
@@ -181,8 +182,8 @@ fn paper_car_and_outputs() -> (String, String) {
     let text = std::fs::read_to_string("sweeps/paper-nonlinear.toml").unwrap();
     let (head, rest) = text.split_at(text.find("[excitation]").unwrap());
     let outputs = rest[rest.find("[outputs]").unwrap()..]
-        .replace("histogram = { bins = 60, min = -0.12, max = 0.12 }", "")
-        .replace(
+        .replace_once("histogram = { bins = 60, min = -0.12, max = 0.12 }", "")
+        .replace_once(
             "formats = [\"npy\", \"csv\", \"png\", \"svg\"]",
             "formats = [\"npy\"]",
         );
