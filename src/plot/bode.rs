@@ -189,6 +189,18 @@ impl Figure for BodePlot {
             };
             phases.push(ph);
         }
+        // One branch for every curve: each is shifted by whole turns so that its first point
+        // lies within 180° of the first curve's first point (per-curve unwrapping alone can
+        // leave curves that agree drawn 360° apart).
+        let first = |p: &Vec<Vec<(f64, f64)>>| p.iter().flat_map(|s| s.first()).next().map(|q| q.1);
+        if let Some(reference) = phases.iter().flatten().find_map(first) {
+            for p in phases.iter_mut().flatten() {
+                if let Some(f) = first(p) {
+                    let turns = ((reference - f) / 360.0).round();
+                    p.iter_mut().flatten().for_each(|q| q.1 += 360.0 * turns);
+                }
+            }
+        }
         let gain_pts = || gains.iter().flatten().flatten();
         let phase_pts = || phases.iter().flatten().flatten().flatten();
         if gain_pts().next().is_none() {

@@ -133,9 +133,17 @@ pub(crate) fn frame<DB: DrawingBackend>(
     let (band, body) = area.split_vertically(theme.title_band);
     if !title.is_empty() {
         let (w, h) = band.dim_in_pixel();
-        let style = theme
-            .font(theme.title)
-            .pos(Pos::new(HPos::Center, VPos::Center));
+        // A long title (a note appended) shrinks to fit the width, down to 60 % of the size.
+        let room = w.saturating_sub(2 * theme.margin) as f64;
+        let mut size = theme.title;
+        while size > 0.6 * theme.title
+            && band
+                .estimate_text_size(title, &theme.font(size))
+                .is_ok_and(|(tw, _)| tw as f64 > room)
+        {
+            size *= 0.95;
+        }
+        let style = theme.font(size).pos(Pos::new(HPos::Center, VPos::Center));
         band.draw_text(
             title,
             &style,
