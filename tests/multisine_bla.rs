@@ -299,3 +299,40 @@ fn designed_excitation_meets_0_1_percent_faster_than_the_paper_chirp() {
     }
     let _ = std::fs::remove_file(&out);
 }
+
+/// Must-show 3 over the 1-50 mm: the shipped BLA map (`sweeps/multisine-bla-map.toml`,
+/// the paper's nonlinear car, 0.5-20 Hz at 0.25 Hz, 8 realizations) at six RMS amplitudes. The
+/// distortion level, the median over the excited lines of σ_s/|G|, grows strictly with the
+/// amplitude for every response (measured: sprung acceleration 0.068, 0.075, 0.12, 0.23, 0.40,
+/// 1.0 at 1, 2, 5, 10, 20, 50 mm). The friction keeps it above 0.05 even at 1 mm.
+#[test]
+fn bla_map_distortion_level_grows_with_amplitude_from_1_to_50_mm() {
+    let text = std::fs::read_to_string("sweeps/multisine-bla-map.toml")
+        .unwrap()
+        .replace_once(
+            "values = [0.001, 0.003, 0.01, 0.03]",
+            "values = [0.001, 0.002, 0.005, 0.01, 0.02, 0.05]",
+        );
+    let file = SweepFile::parse("multisine-bla-map.toml", &text).unwrap();
+    let res = run::simulate(&file, &common::quiet()).unwrap();
+    let b = bla::of_run(&file, &res).unwrap();
+    assert_eq!((b.realizations, b.shape.clone()), (8, vec![6]));
+    for (r, x) in res.responses.iter().zip(&b.responses) {
+        let level: Vec<f64> = x
+            .distortion
+            .iter()
+            .map(|d| {
+                let mut d = d.clone();
+                d.sort_by(f64::total_cmp);
+                d[d.len() / 2]
+            })
+            .collect();
+        eprintln!("{}: median distortion at 1-50 mm {level:.4?}", r.name());
+        assert!(level[0] > 0.05, "{}: {level:?}", r.name());
+        assert!(
+            level.windows(2).all(|w| w[1] > w[0]),
+            "{}: the distortion level does not grow with amplitude: {level:?}",
+            r.name()
+        );
+    }
+}
