@@ -193,6 +193,35 @@ pub fn simulate_planned(
     })
 }
 
+/// [`simulate`] for callers that keep less than every variant's results: integrates the
+/// variants of `file` on the CPU engine `batch` at a time and hands each batch's results (with
+/// the index of its first variant) to `each` before the next batch starts. Memory holds one
+/// batch's observers and results (a Welch accumulator is a few segments per channel), plus
+/// what `each` keeps; it does not grow with the number of variants or the simulated seconds.
+/// The whole file's work is announced to the progress hook first.
+pub fn simulate_batches(
+    file: &SweepFile,
+    batch: usize,
+    mut each: impl FnMut(usize, Vec<VariantMetrics>) -> Result<()>,
+) -> Result<()> {
+    let engine = crate::select::cpu(file.spec.integration.precision)?;
+    let steps: Vec<u64> = (0..file.len())
+        .into_par_iter()
+        .map(|i| file.plan(i).map(|p| p.steps))
+        .collect::<Result<_>>()?;
+    crate::engine::progress::expect(file.len() as u64, steps.iter().sum());
+    let record: std::collections::HashSet<usize> =
+        file.spec.outputs.record.iter().copied().collect();
+    let mut roads = RoadCache::default();
+    let batch = batch.max(1);
+    for lo in (0..file.len()).step_by(batch) {
+        let hi = (lo + batch).min(file.len());
+        let results = integrate(engine.as_ref(), file, lo..hi, &record, &mut roads, false)?;
+        each(lo, results)?;
+    }
+    Ok(())
+}
+
 /// Set by [`request_stop`]: the runner finishes the batch in flight, records it, and stops.
 static STOP: AtomicBool = AtomicBool::new(false);
 

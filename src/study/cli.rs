@@ -285,6 +285,10 @@ pub struct OptimizeArgs {
     /// Variants per EUSAMA chunk.
     #[arg(long, default_value_t = 32)]
     pub chunk: usize,
+    /// Variants integrated at once per road (memory grows with it, about 270 kB each at the
+    /// default resolution) [default: 64 per core].
+    #[arg(long)]
+    pub batch_size: Option<usize>,
 }
 
 /// `report`.
@@ -674,6 +678,7 @@ fn run_study(cmd: StudyCommand) -> Result<()> {
                 max_bump_stop: a.max_bump_stop,
                 resolution: a.resolution,
                 chunk: a.chunk,
+                batch: a.batch_size.unwrap_or(0),
                 out: out.clone(),
                 formats: crate::commands::parse_formats(&a.common.formats)?,
             })?;

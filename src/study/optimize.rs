@@ -134,6 +134,9 @@ pub struct OptimizeOptions {
     pub resolution: f64,
     /// Variants per EUSAMA chunk.
     pub chunk: usize,
+    /// Variants integrated at once per road condition (0: [`road_batch`]'s default, a block of
+    /// 64 variants per core). Memory grows with it, not with the number of variants.
+    pub batch: usize,
     /// Output directory.
     pub out: PathBuf,
     /// Figure formats.
@@ -184,6 +187,18 @@ pub struct OptimizeReport {
     pub variant_steps: u64,
     /// Wall time (s).
     pub seconds: f64,
+}
+
+/// Variants integrated at once per road condition: `batch`, or for 0 one block of 64 variants
+/// per core (every core busy with full SIMD blocks). Each variant's finished Welch accumulator
+/// is a few segments per channel (about 270 kB at the default 0.25 Hz and 500 Hz output rate),
+/// so a batch of 128 holds about 35 MB.
+pub fn road_batch(batch: usize) -> usize {
+    if batch > 0 {
+        batch
+    } else {
+        64 * rayon::current_num_threads().max(1)
+    }
 }
 
 fn conditions(o: &OptimizeOptions) -> Result<Vec<Condition>> {
@@ -397,15 +412,15 @@ pub fn run(o: &OptimizeOptions) -> Result<OptimizeReport> {
             }
         }
         crate::run::progress::stage(&format!("roads: {}", c.label));
-        let res = super::simulate(&f)?;
-        steps += res.variants.iter().map(|v| v.steps).sum::<u64>();
+        let plan0 = f.plan(0)?;
         let psd = if o.weighting {
-            Some(road_psd(&res.plans[0])?)
+            Some(road_psd(&plan0)?)
         } else {
             None
         };
         let k = |r: Response| {
-            res.responses
+            plan0
+                .responses
                 .iter()
                 .position(|&x| x == r)
                 .expect("reported")
@@ -415,47 +430,55 @@ pub fn run(o: &OptimizeOptions) -> Result<OptimizeReport> {
             k(Response::TireForce),
             k(Response::SuspensionDeflection),
         );
+        // One batch of variants at a time, each reduced to its metrics before the next batch:
+        // neither the finished Welch accumulators nor the spectra of every variant are kept.
         let mut m = Vec::with_capacity(n);
-        for (i, v) in res.variants.iter().enumerate() {
-            let p = &res.plans[i];
-            let w = p.car.system()?.equilibrium.wheel_load;
-            // A variant whose road differs from variant 0's (an axis on the road) gets its own PSD.
-            let own;
-            let road = match (&psd, &res.plans[0].excitation, &p.excitation) {
-                (Some(ps), Excitation::Sampled(a), Excitation::Sampled(b))
-                    if std::sync::Arc::ptr_eq(a, b) =>
-                {
-                    Some(ps)
-                }
-                (Some(ps), a, b) if a == b => Some(ps),
-                (Some(_), _, _) => {
-                    own = road_psd(p)?;
-                    Some(&own)
-                }
-                (None, _, _) => None,
-            };
-            let a_w = match (road, &v.spectra) {
-                (Some(ps), Some(s)) => {
-                    let (fr, g) = response_psd(s, ka, ps);
-                    iso2631::weighted_rms_from_psd(&fr, &g, iso2631::wk_gain)
-                }
-                _ => f64::NAN,
-            };
-            let measured = p.duration() - p.measure_start;
-            let diverged = !v.diverged_at.is_nan();
-            m.push(Metrics {
-                a_rms: v.rms[ka],
-                a_w,
-                tire_load_ratio: v.rms[kf] / w,
-                eu_percent: eu[i],
-                deflection_peak: v.peak[kd],
-                deflection_rms: v.rms[kd],
-                bump_stop_fraction: v.bump_stop_fraction,
-                bump_stop_time: v.bump_stop_fraction * measured,
-                lift_off_fraction: v.lift_off_fraction,
-                diverged,
-            });
-        }
+        crate::run::simulate_batches(&f, road_batch(o.batch), |lo, results| {
+            for (j, v) in results.iter().enumerate() {
+                let i = lo + j;
+                let p = f.plan(i)?;
+                steps += v.steps;
+                let w = p.car.system()?.equilibrium.wheel_load;
+                // A variant whose road differs from variant 0's (an axis on the road) gets its
+                // own PSD.
+                let own;
+                let road = match (&psd, &plan0.excitation, &p.excitation) {
+                    (Some(ps), Excitation::Sampled(a), Excitation::Sampled(b))
+                        if std::sync::Arc::ptr_eq(a, b) =>
+                    {
+                        Some(ps)
+                    }
+                    (Some(ps), a, b) if a == b => Some(ps),
+                    (Some(_), _, _) => {
+                        own = road_psd(&p)?;
+                        Some(&own)
+                    }
+                    (None, _, _) => None,
+                };
+                let a_w = match (road, &v.spectra) {
+                    (Some(ps), Some(s)) => {
+                        let (fr, g) = response_psd(s, ka, ps);
+                        iso2631::weighted_rms_from_psd(&fr, &g, iso2631::wk_gain)
+                    }
+                    _ => f64::NAN,
+                };
+                let measured = p.duration() - p.measure_start;
+                let diverged = !v.diverged_at.is_nan();
+                m.push(Metrics {
+                    a_rms: v.rms[ka],
+                    a_w,
+                    tire_load_ratio: v.rms[kf] / w,
+                    eu_percent: eu[i],
+                    deflection_peak: v.peak[kd],
+                    deflection_rms: v.rms[kd],
+                    bump_stop_fraction: v.bump_stop_fraction,
+                    bump_stop_time: v.bump_stop_fraction * measured,
+                    lift_off_fraction: v.lift_off_fraction,
+                    diverged,
+                });
+            }
+            Ok(())
+        })?;
         metrics.push(m);
     }
     let feasible: Vec<Vec<bool>> = metrics
