@@ -209,6 +209,9 @@ enum Command {
         /// Figure formats, comma separated: png, svg (or none).
         #[arg(long, value_delimiter = ',', default_value = "png,svg")]
         formats: Vec<String>,
+        /// No progress output on stderr (stages: reading, spectra, writing).
+        #[arg(long)]
+        quiet: bool,
     },
 }
 
@@ -586,6 +589,7 @@ fn real_main() -> Result<()> {
             symmetric,
             detrend,
             formats,
+            quiet,
         } => {
             let welch = frfsweep::spectral::WelchRequest {
                 preset,
@@ -598,6 +602,7 @@ fn real_main() -> Result<()> {
                 symmetric,
                 detrend,
             };
+            let mut bar = frfsweep::run::progress::Bar::task("estimate", quiet);
             let e = frfsweep::commands::estimate::run(
                 &frfsweep::commands::estimate::EstimateOptions {
                     input,
@@ -610,6 +615,7 @@ fn real_main() -> Result<()> {
                     overwrite,
                 },
             )?;
+            bar.finish();
             for n in &e.notes {
                 eprintln!("note: {n}");
             }

@@ -11,13 +11,23 @@
 //! Everything that can be checked is checked before the first file is written: the columns,
 //! the options, file names that two columns would share, and estimates that would be NaN in
 //! every bin (an input without energy, a window of zeros, a detrend that leaves nothing).
+//!
+//! Progress ([`crate::run::progress`], when the caller started a [`Bar::task`]) goes by
+//! named stages: reading the input (MB parsed, for CSV), the spectra of every column (segments
+//! transformed) and writing (files written).
+//!
+//! [`Bar::task`]: crate::run::progress::Bar::task
 
+use crate::engine::progress::stepped;
 use crate::error::{Error, Result};
 use crate::io;
 use crate::output::{npy, write_csv, write_string};
 use crate::plot::{self, BodePlot, LinePlot, Output, Series, XySeries};
+use crate::run::progress::{stage_counting, Unit};
 use crate::spectral::random_error;
-use crate::spectral::{cross_spectra, CrossSpectra, Frf, OptionError, WelchOptions, WelchRequest};
+use crate::spectral::{
+    cross_spectra_counted, CrossSpectra, Frf, OptionError, WelchOptions, WelchRequest,
+};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -246,7 +256,13 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
     }
     let formats = super::parse_formats(&o.formats)?;
     let stems = check_file_names(&o.output_columns)?;
-    let ts = io::load(&o.input)?;
+    let size = std::fs::metadata(&o.input).map_or(0, |m| m.len());
+    stage_counting(
+        &format!("reading {}", file_name(&o.input)),
+        Unit::Bytes,
+        size,
+    );
+    let ts = io::load_counted(&o.input, &mut stepped)?;
     let x = ts.column(&o.input_column)?;
     let ys: Vec<&[f64]> = o
         .output_columns
@@ -266,7 +282,16 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
                 ),
             )
         })?;
-    let spectra = cross_spectra(x, &ys, &opts)?;
+    stage_counting(
+        &format!(
+            "spectra of {} column(s) against {}",
+            ys.len(),
+            o.input_column
+        ),
+        Unit::Count("segments"),
+        opts.n_segments(x.len()) as u64,
+    );
+    let spectra = cross_spectra_counted(x, &ys, &opts, || stepped(1))?;
     check_spectra(&spectra, o)?;
     let frfs = spectra.frfs();
     let f = frfs[0].freqs.clone();
@@ -312,15 +337,24 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
         coh.push(XySeries::new(name.clone(), pick(&f), pick(&frf.coherence)));
     }
 
+    // the arrays, the CSV, two figures per format, the manifest
+    let to_write = data.len() + 2 + 2 * formats.len();
+    stage_counting(
+        &format!("writing {}", o.out.display()),
+        Unit::Count("files"),
+        to_write as u64,
+    );
     prepare_dir(&o.out, o.overwrite)?;
     let mut files = Vec::new();
     for (file, v) in &data {
         npy::write_f64(&o.out.join(file), &[v.len()], v)?;
         files.push(file.clone());
+        stepped(1);
     }
     let rows = (0..f.len()).map(|i| cols.iter().map(|c| c[i]).collect::<Vec<f64>>());
     write_csv(&o.out.join("estimate.csv"), &header, rows)?;
     files.push("estimate.csv".into());
+    stepped(1);
     let skipped = |what: &str, n: usize| {
         format!(
             "{what} figure skipped: {n} drawable point(s) at positive frequencies (there are {} \
@@ -347,6 +381,7 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
                 },
             )?;
             files.extend(written.iter().map(|p| file_name(p)));
+            stepped(written.len() as u64);
         } else {
             notes.push(skipped("Bode", bode_points));
         }
@@ -363,6 +398,7 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
                 },
             )?;
             files.extend(written.iter().map(|p| file_name(p)));
+            stepped(written.len() as u64);
         } else {
             notes.push(skipped("coherence", coh_points));
         }
@@ -399,6 +435,7 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Other(e.to_string()))?;
     write_string(&o.out.join("manifest.json"), &text)?;
     files.push("manifest.json".into());
+    stepped(1);
     Ok(Estimate {
         frfs,
         options: opts,

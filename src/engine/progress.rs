@@ -6,6 +6,10 @@
 //! and the variants as they finish; whoever plans work adds what it expects
 //! ([`expect`]), so a reporter knows the fraction done as `done steps / expected steps`.
 //! Relaxed atomics: a reader may see a count a few chunks old, never a torn one.
+//!
+//! A command that integrates nothing (`estimate`) bumps [`stepped`] with units of its own
+//! stages (bytes parsed, segments transformed, files written; see
+//! [`crate::run::progress::stage_counting`]).
 
 use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 

@@ -312,9 +312,22 @@ fn extension(path: &Path) -> Option<String> {
 /// Load a `.csv` or `.npy` time history (chosen by extension; see the module
 /// docs for the formats).
 pub fn load(path: impl AsRef<Path>) -> Result<TimeSeries, TimeseriesError> {
+    load_counted(path, &mut |_| {})
+}
+
+/// [`load`], calling `parsed(bytes)` as a CSV file's text is parsed, with the bytes parsed
+/// since the last call (about every [`COUNT_BYTES`]; the calls sum to the file's size). Binary
+/// formats are read in one go and report nothing.
+pub fn load_counted(
+    path: impl AsRef<Path>,
+    parsed: &mut dyn FnMut(u64),
+) -> Result<TimeSeries, TimeseriesError> {
     let path = path.as_ref();
     match extension(path).as_deref() {
-        Some("csv") => load_csv(path),
+        Some("csv") => {
+            let file = File::open(path).map_err(io_err(path))?;
+            read_csv_counted(BufReader::new(file), path, parsed)
+        }
         Some("npy") => load_npy(path),
         Some("mat") => load_mat(path),
         _ => Err(TimeseriesError::UnsupportedFormat {
@@ -331,9 +344,18 @@ pub fn load_csv(path: impl AsRef<Path>) -> Result<TimeSeries, TimeseriesError> {
 }
 
 /// Read CSV text with a header row from `reader`; `path` names it in errors.
-pub fn read_csv<R: Read>(
+pub fn read_csv<R: Read>(reader: R, path: impl AsRef<Path>) -> Result<TimeSeries, TimeseriesError> {
+    read_csv_counted(reader, path, &mut |_| {})
+}
+
+/// Bytes of CSV text parsed between two calls of a [`load_counted`] callback.
+pub const COUNT_BYTES: u64 = 1 << 20;
+
+/// [`read_csv`], calling `parsed(bytes)` as the text is parsed (see [`load_counted`]).
+pub fn read_csv_counted<R: Read>(
     mut reader: R,
     path: impl AsRef<Path>,
+    parsed: &mut dyn FnMut(u64),
 ) -> Result<TimeSeries, TimeseriesError> {
     let path = path.as_ref();
     let mut text = Vec::new();
@@ -389,7 +411,13 @@ pub fn read_csv<R: Read>(
     }
     let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     let mut record = csv::StringRecord::new();
+    let mut reported = 0u64;
     while rdr.read_record(&mut record).map_err(csv_err)? {
+        let byte = record.position().map_or(0, |p| p.byte());
+        if byte >= reported + COUNT_BYTES {
+            parsed(byte - reported);
+            reported = byte;
+        }
         let line = record.position().map_or(0, |p| line_of(p.byte()));
         if record.len() != names.len() {
             return Err(TimeseriesError::RaggedRow {
@@ -417,6 +445,7 @@ pub fn read_csv<R: Read>(
             col.push(v);
         }
     }
+    parsed((text.len() as u64).saturating_sub(reported));
     if columns[0].is_empty() {
         return Err(TimeseriesError::NoData {
             path: path.to_path_buf(),

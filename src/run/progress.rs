@@ -1,6 +1,7 @@
-//! Progress on stderr, for `run` and every study: on a terminal an `indicatif` bar (stage, share
-//! done, variants done, variant-steps per second, ETA); otherwise one plain line every
-//! [`PLAIN_INTERVAL`] (logs of cluster jobs); nothing with `--quiet`.
+//! Progress on stderr, for `run`, every study and `estimate`: on a terminal an `indicatif` bar
+//! (stage, share done, variants done, variant-steps per second, ETA); otherwise one plain line
+//! every [`PLAIN_INTERVAL`] (logs of cluster jobs; [`INTERVAL_ENV`] changes it); nothing with
+//! `--quiet`.
 //!
 //! The share done comes from the engines' progress hook ([`crate::engine::progress`]): the
 //! variant-steps integrated over the variant-steps announced. A run announces one batch at a
@@ -8,6 +9,10 @@
 //! sub-batch on the GPU). A study names its stages ([`stage`]); each stage's share and ETA
 //! start from zero. A reporter polls the counters from its own thread every 100 ms: the
 //! engines' loops only bump two atomics.
+//!
+//! A task that integrates nothing (`estimate`, [`Bar::task`]) names stages that count their own
+//! units ([`stage_counting`]: bytes read, segments transformed, files written), bumped on the
+//! same counters ([`crate::engine::progress::stepped`]); its rate is per stage, in those units.
 //!
 //! ETA is `elapsed · (1 - f) / f` for the share `f` done, shown once `f` is at least 1 % and a
 //! second has passed (before that it reads `ETA ...` rather than a made-up `0s`).
@@ -22,6 +27,47 @@ use std::time::{Duration, Instant};
 /// Seconds between two plain lines when stderr is not a terminal (s).
 pub const PLAIN_INTERVAL: f64 = 5.0;
 
+/// Environment variable that sets the seconds between two plain lines instead of
+/// [`PLAIN_INTERVAL`] (a positive number; for logs that want more or fewer lines, and tests).
+pub const INTERVAL_ENV: &str = "FRFSWEEP_PROGRESS_INTERVAL";
+
+/// The seconds between two plain lines: [`INTERVAL_ENV`] when it holds a positive number,
+/// else [`PLAIN_INTERVAL`] (s).
+pub fn plain_interval() -> f64 {
+    std::env::var(INTERVAL_ENV)
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|v| *v > 0.0 && v.is_finite())
+        .unwrap_or(PLAIN_INTERVAL)
+}
+
+/// What a task's stage counts ([`stage_counting`]): the unit of its done / total and its rate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unit {
+    /// Items of the named kind (`segments`, `files`).
+    Count(&'static str),
+    /// Bytes, shown in MB (10^6 bytes).
+    Bytes,
+}
+
+impl Unit {
+    /// `done/total unit` and the rate per second in this unit.
+    fn describe(self, done: u64, total: u64, per_second: f64) -> String {
+        match self {
+            Unit::Count(name) => {
+                let digits = if per_second >= 100.0 { 0 } else { 1 };
+                format!("{done}/{total} {name}, {per_second:.digits$} {name}/s")
+            }
+            Unit::Bytes => format!(
+                "{:.1}/{:.1} MB, {:.1} MB/s",
+                done as f64 / 1e6,
+                total as f64 / 1e6,
+                per_second / 1e6
+            ),
+        }
+    }
+}
+
 /// What the share done is measured against.
 #[derive(Debug, Clone, Copy)]
 enum Mode {
@@ -29,6 +75,9 @@ enum Mode {
     Run { total: usize },
     /// A study: the variant-steps announced since the stage began.
     Study,
+    /// A task of its own units ([`stage_counting`]): the units counted since the stage began
+    /// over the stage's total.
+    Task,
 }
 
 #[derive(Debug, Clone)]
@@ -40,8 +89,11 @@ struct State {
     since: Instant,
     /// Run: variants finished before the batch in flight.
     done_before: usize,
-    /// Study: the stage's variants when it declared them ([`stage_of`]).
+    /// Study: the stage's variants when it declared them ([`stage_of`]); task: the stage's
+    /// units ([`stage_counting`]).
     declared: Option<u64>,
+    /// Task: what the stage counts.
+    unit: Option<Unit>,
 }
 
 struct Shared {
@@ -73,11 +125,12 @@ pub struct Bar {
 pub struct Reading {
     /// Share done, 0..=1.
     pub fraction: f64,
-    /// Variants finished (of the run, or of the stage).
+    /// Variants finished (of the run, or of the stage; a task: the stage's units done).
     pub variants_done: u64,
-    /// Variants in all (of the run, or announced in the stage).
+    /// Variants in all (of the run, or announced in the stage; a task: the stage's units).
     pub variants_total: u64,
-    /// Variant-steps per wall second since the reporter started.
+    /// Variant-steps per wall second since the reporter started (a task: the stage's units per
+    /// second of the stage).
     pub rate: f64,
     /// Seconds left, when there is enough to extrapolate from.
     pub eta: Option<f64>,
@@ -137,12 +190,19 @@ impl Shared {
                     c.variants_expected,
                 ),
             },
+            Mode::Task => {
+                let n = st.declared.unwrap_or(0);
+                (share(c.steps_done, n), c.steps_done.min(n), n)
+            }
         };
         let wall = self.start.elapsed().as_secs_f64().max(1e-9);
-        let rate = now.since(self.first).steps_done as f64 / wall;
         let stage_wall = match self.mode {
             Mode::Run { .. } => wall,
-            Mode::Study => st.since.elapsed().as_secs_f64(),
+            Mode::Study | Mode::Task => st.since.elapsed().as_secs_f64(),
+        };
+        let rate = match self.mode {
+            Mode::Task => c.steps_done as f64 / stage_wall.max(1e-9),
+            _ => now.since(self.first).steps_done as f64 / wall,
         };
         // a run's share includes what a resumed run had finished before: extrapolate from what
         // this invocation did
@@ -152,7 +212,7 @@ impl Shared {
                 let did = fraction - start_share;
                 (did >= 0.01 && wall >= 1.0).then(|| wall * (1.0 - fraction) / did)
             }
-            Mode::Study => (fraction >= 0.01 && stage_wall >= 1.0)
+            Mode::Study | Mode::Task => (fraction >= 0.01 && stage_wall >= 1.0)
                 .then(|| stage_wall * (1.0 - fraction) / fraction),
         };
         Reading {
@@ -166,10 +226,10 @@ impl Shared {
 
     fn line(&self) -> (String, String) {
         let r = self.reading();
-        let stage = self
+        let (stage, unit) = self
             .state
             .lock()
-            .map(|g| g.stage.clone())
+            .map(|g| (g.stage.clone(), g.unit))
             .unwrap_or_default();
         let prefix = if stage.is_empty() {
             self.name.clone()
@@ -180,10 +240,16 @@ impl Shared {
             .eta
             .map(|s| format!("ETA {}", clock(s)))
             .unwrap_or_else(|| "ETA ...".into());
-        let msg = format!(
-            "{}/{} variants, {:.2e} variant-steps/s, {eta}",
-            r.variants_done, r.variants_total, r.rate
-        );
+        let msg = match unit {
+            Some(u) => format!(
+                "{}, {eta}",
+                u.describe(r.variants_done, r.variants_total, r.rate)
+            ),
+            None => format!(
+                "{}/{} variants, {:.2e} variant-steps/s, {eta}",
+                r.variants_done, r.variants_total, r.rate
+            ),
+        };
         (prefix, msg)
     }
 
@@ -204,7 +270,7 @@ impl Shared {
         }
         if let Some(b) = &self.bar {
             b.finish_and_clear();
-        } else if self.plain && self.start.elapsed().as_secs_f64() >= PLAIN_INTERVAL {
+        } else if self.plain && self.start.elapsed().as_secs_f64() >= plain_interval() {
             // a last line for a log that had periodic ones (a short run's summary says it all)
             self.plain_line();
         }
@@ -244,6 +310,7 @@ impl Bar {
                 since: Instant::now(),
                 done_before,
                 declared: None,
+                unit: None,
             }),
             bar,
             plain: !quiet && !terminal,
@@ -255,16 +322,18 @@ impl Bar {
         });
         let ticker = (!quiet).then(|| {
             let s = shared.clone();
+            let interval = plain_interval();
+            let poll = Duration::from_secs_f64(interval.min(0.1));
             std::thread::spawn(move || {
                 let mut last_plain = Instant::now();
                 loop {
-                    std::thread::sleep(Duration::from_millis(100));
+                    std::thread::sleep(poll);
                     if s.stop.load(Ordering::Relaxed) {
                         break;
                     }
                     if s.bar.is_some() {
                         s.tick();
-                    } else if s.plain && last_plain.elapsed().as_secs_f64() >= PLAIN_INTERVAL {
+                    } else if s.plain && last_plain.elapsed().as_secs_f64() >= interval {
                         s.plain_line();
                         last_plain = Instant::now();
                     }
@@ -286,6 +355,12 @@ impl Bar {
     /// A reporter for a study named `name`; its stages are named with [`stage`].
     pub fn study(name: &str, quiet: bool) -> Self {
         Self::start(name, Mode::Study, 0, quiet)
+    }
+
+    /// A reporter for a task named `name` that integrates nothing (`estimate`): its stages
+    /// count their own units ([`stage_counting`]).
+    pub fn task(name: &str, quiet: bool) -> Self {
+        Self::start(name, Mode::Task, 0, quiet)
     }
 
     /// A run's batch begins, `done` variants being finished before it.
@@ -335,7 +410,18 @@ pub fn stage_of(name: &str, variants: u64) {
     begin_stage(name, Some(variants));
 }
 
+/// Names the stage of the current task ([`Bar::task`]): `total` units of `unit`, counted as
+/// the task bumps [`crate::engine::progress::stepped`]; its share, rate and ETA start again
+/// from zero. Without a reporter it does nothing.
+pub fn stage_counting(name: &str, unit: Unit, total: u64) {
+    set_stage(name, Some(total), Some(unit));
+}
+
 fn begin_stage(name: &str, declared: Option<u64>) {
+    set_stage(name, declared, None);
+}
+
+fn set_stage(name: &str, declared: Option<u64>, unit: Option<Unit>) {
     let cur = CURRENT
         .lock()
         .ok()
@@ -346,6 +432,7 @@ fn begin_stage(name: &str, declared: Option<u64>) {
             g.origin = counts();
             g.since = Instant::now();
             g.declared = declared;
+            g.unit = unit;
         }
     }
 }

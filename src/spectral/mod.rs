@@ -53,7 +53,7 @@ pub use frf::{
 pub use request::{OptionError, Preset, WelchRequest};
 pub use streaming::StreamingWelch;
 pub use welch::{
-    cross_spectra, csd, median_bias, welch, Average, CrossSpectra, Csd, Psd, Scaling, Sides,
-    WelchOptions,
+    cross_spectra, cross_spectra_counted, csd, median_bias, welch, Average, CrossSpectra, Csd, Psd,
+    Scaling, Sides, WelchOptions,
 };
 pub use window::{general_cosine, window, Symmetry, Window, WindowKind};

@@ -764,6 +764,17 @@ pub fn cross_spectra<Y: AsRef<[f64]>>(
     ys: &[Y],
     opts: &WelchOptions,
 ) -> Result<CrossSpectra, SpectralError> {
+    cross_spectra_counted(x, ys, opts, || {})
+}
+
+/// [`cross_spectra`], calling `segment_done` after each segment of every channel is added (for
+/// progress on long signals: [`WelchOptions::n_segments`] calls in all).
+pub fn cross_spectra_counted<Y: AsRef<[f64]>>(
+    x: &[f64],
+    ys: &[Y],
+    opts: &WelchOptions,
+    mut segment_done: impl FnMut(),
+) -> Result<CrossSpectra, SpectralError> {
     opts.validate(x.len())?;
     for (k, y) in ys.iter().enumerate() {
         let y = y.as_ref();
@@ -788,6 +799,7 @@ pub fn cross_spectra<Y: AsRef<[f64]>>(
         segs.clear();
         segs.extend(ys.iter().map(|y| &y.as_ref()[a..b]));
         acc.add_segment(&x[a..b], &segs);
+        segment_done();
     }
     Ok(acc.result())
 }
