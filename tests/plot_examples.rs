@@ -167,6 +167,7 @@ fn example_lines_deflection_pdf() {
         ],
         log_x: false,
         log_y: false,
+        bands: vec![],
     };
     let files = lines(dir.join("lines"), &plot).unwrap();
     check(

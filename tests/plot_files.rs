@@ -61,6 +61,7 @@ fn line_plot() -> LinePlot {
         series: vec![XySeries::new("pdf", x, y).style(LineStyle::Dashed)],
         log_x: false,
         log_y: true,
+        bands: vec![],
     }
 }
 
@@ -446,4 +447,36 @@ fn svg_escapes_markup_in_text() {
     };
     let svg = frfsweep::plot::render_svg(&p, DEFAULT_SIZE).unwrap();
     assert_svg_has_texts(&svg, &["a &lt; b &amp; c"]);
+}
+
+#[test]
+fn line_plot_rating_bands_are_in_the_legend_and_on_the_axis() {
+    use frfsweep::plot::YBand;
+    let x: Vec<f64> = (0..20).map(|i| i as f64).collect();
+    let y: Vec<f64> = x.iter().map(|v| 50.0 + 1.5 * v).collect();
+    let p = LinePlot {
+        title: "Rated".into(),
+        x_label: "Damper scale".into(),
+        y_label: "EU [%]".into(),
+        series: vec![XySeries::new("EU", x, y)],
+        log_x: false,
+        log_y: false,
+        bands: vec![
+            YBand::new("good", 40.0, f64::INFINITY, (44, 160, 44)),
+            YBand::new("acceptable", 20.0, 40.0, (255, 160, 0)),
+            YBand::new("poor", f64::NEG_INFINITY, 20.0, (230, 25, 25)),
+        ],
+    };
+    let svg = frfsweep::plot::render_svg(&p, DEFAULT_SIZE).unwrap();
+    // every band named, and the y axis reaches down to the 20 % edge although the data
+    // stays above 50 %
+    assert_svg_has_texts(&svg, &["good", "acceptable", "poor", "EU", "20", "40"]);
+    let dir = tempfile::tempdir().unwrap();
+    let written = lines(Output::new(dir.path().join("rated")), &p).unwrap();
+    assert_eq!(written.len(), 2);
+    assert_png_file(
+        &dir.path().join("rated.png"),
+        DEFAULT_SIZE.0,
+        DEFAULT_SIZE.1,
+    );
 }

@@ -395,6 +395,7 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
                     series: coh,
                     log_x: true,
                     log_y: false,
+                    bands: vec![],
                 },
             )?;
             files.extend(written.iter().map(|p| file_name(p)));

@@ -7,6 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::axis::{data_range, usable, Axis};
+use super::bands::{self, YBand};
 use super::{
     best_legend_corner, draw_legend, draw_mesh, draw_series, frame, save, segments, series_color,
     DrawError, Figure, LineStyle, MeshSpec, Output, PlotError, Theme,
@@ -58,6 +59,9 @@ pub struct LinePlot {
     pub log_x: bool,
     /// Logarithmic y axis.
     pub log_y: bool,
+    /// Horizontal bands shaded under the curves (rating classes), each in the legend; the y
+    /// axis covers their finite edges.
+    pub bands: Vec<YBand>,
 }
 
 /// Points with a highlighted subset drawn on top, e.g. all design variants
@@ -133,7 +137,10 @@ impl Figure for LinePlot {
             DrawError::NoData("line plot: no series has a finite (x, y) point".into())
         })?;
         let x = Axis::new(xlo, xhi, self.log_x);
-        let y = value_axis(pts().map(|p| p.1), self.log_y);
+        let y = value_axis(
+            pts().map(|p| p.1).chain(bands::edges(&self.bands)),
+            self.log_y,
+        );
 
         let theme = Theme::for_area(area);
         let body = frame(area, &self.title, &theme)?;
@@ -145,11 +152,12 @@ impl Figure for LinePlot {
             grid: true,
         };
         draw_mesh(&mut chart, &x, &y, spec, &theme)?;
+        bands::draw(&mut chart, &self.bands, &x, &y, &theme)?;
         for (i, (s, sg)) in self.series.iter().zip(&segs).enumerate() {
             draw_series(&mut chart, sg, s.style, series_color(i), &s.label, &theme)?;
         }
         let corner = best_legend_corner(&x, &y, pts().copied());
-        let any_label = self.series.iter().any(|s| !s.label.is_empty());
+        let any_label = self.series.iter().any(|s| !s.label.is_empty()) || !self.bands.is_empty();
         draw_legend(&mut chart, any_label, corner, &theme)?;
         Ok(())
     }

@@ -31,6 +31,7 @@
 //! ```
 
 mod axis;
+mod bands;
 mod bode;
 mod colormap;
 mod error;
@@ -44,6 +45,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+pub use bands::YBand;
 pub use bode::{bode, BodePlot, Series};
 pub use colormap::{series_color, viridis, viridis_rgb, PALETTE};
 pub use error::{DrawError, PlotError};

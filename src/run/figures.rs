@@ -122,6 +122,7 @@ pub fn write(
                 series,
                 log_x: true,
                 log_y: false,
+                bands: vec![],
             },
         )?);
     }
@@ -295,6 +296,7 @@ pub fn write(
                 series,
                 log_x: false,
                 log_y: false,
+                bands: vec![],
             },
         )?);
     }

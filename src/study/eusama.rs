@@ -60,6 +60,11 @@ use std::time::Instant;
 /// Start-up skipped in a run-down test when the file sets no `excitation.measure_start` (s).
 pub const RUN_DOWN_SETTLE: f64 = 1.0;
 
+/// The lowest index rated good (%).
+pub const GOOD_PERCENT: f64 = 40.0;
+/// The lowest index rated acceptable (%); below it the test is failed (poor).
+pub const ACCEPTABLE_PERCENT: f64 = 20.0;
+
 /// EUSAMA rating band.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Rating {
@@ -74,9 +79,9 @@ pub enum Rating {
 impl Rating {
     /// The band of an index (%).
     pub fn of(eu_percent: f64) -> Self {
-        if eu_percent >= 40.0 {
+        if eu_percent >= GOOD_PERCENT {
             Rating::Good
-        } else if eu_percent >= 20.0 {
+        } else if eu_percent >= ACCEPTABLE_PERCENT {
             Rating::Acceptable
         } else {
             Rating::Poor
@@ -96,6 +101,36 @@ impl Rating {
     pub fn passes(self) -> bool {
         self != Rating::Poor
     }
+}
+
+/// The rating bands as shaded bands of a line plot whose y axis is an EUSAMA index or a
+/// relative wheel load (%): poor below [`ACCEPTABLE_PERCENT`], acceptable up to
+/// [`GOOD_PERCENT`], good above (as [`Rating::of`]).
+pub fn rating_bands() -> Vec<plot::YBand> {
+    vec![
+        plot::YBand::new(
+            format!("good (EU >= {} %)", fmt(GOOD_PERCENT)),
+            GOOD_PERCENT,
+            f64::INFINITY,
+            (44, 160, 44),
+        ),
+        plot::YBand::new(
+            format!(
+                "acceptable ({}-{} %)",
+                fmt(ACCEPTABLE_PERCENT),
+                fmt(GOOD_PERCENT)
+            ),
+            ACCEPTABLE_PERCENT,
+            GOOD_PERCENT,
+            (255, 160, 0),
+        ),
+        plot::YBand::new(
+            format!("poor (EU < {} %)", fmt(ACCEPTABLE_PERCENT)),
+            f64::NEG_INFINITY,
+            ACCEPTABLE_PERCENT,
+            (230, 25, 25),
+        ),
+    ]
 }
 
 /// EUSAMA index (fraction, 0..1) from the peak tire-force FRF `peak_gain` (N/m), the plate
@@ -498,7 +533,21 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
     d.table(t);
     // Figures: wheel load over plate frequency (the paper's Fig. 6), the tire-force FRFs, EU
     // over the axes.
-    let label = |i: usize| file.label(i, "vehicle");
+    // legend entries with names and units (`sprung mass = 250 kg`), as the run's figures
+    let assign = |axes: &[crate::sweep::Axis], i: usize| {
+        axes.iter()
+            .zip(file.parameters(i))
+            .map(|(a, v)| crate::run::names::assignment(&a.parameter, v))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let label = |i: usize| {
+        if file.axes.is_empty() {
+            "vehicle".to_string()
+        } else {
+            assign(&file.axes, i)
+        }
+    };
     if !traces.is_empty() {
         // Fig. 6 in kind: one variant's wheel load over the plate frequency.
         let t = &traces[traces.len() / 2];
@@ -521,6 +570,7 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
                     series,
                     log_x: false,
                     log_y: false,
+                    bands: vec![],
                 },
             )
         })?;
@@ -555,6 +605,8 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
                     series,
                     log_x: false,
                     log_y: false,
+                    // its minimum is EU: the rating bands read off it
+                    bands: rating_bands(),
                 },
             )
         })?;
@@ -572,6 +624,7 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
                     series,
                     log_x: false,
                     log_y: false,
+                    bands: vec![],
                 },
             )
         })?;
@@ -586,15 +639,23 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
             let s = crate::run::names::quantity(p).scale;
             v.iter().map(|x| x * s).collect::<Vec<f64>>()
         };
-        // the rating bands: below 20 % poor, 20-40 % fair (Rating::of)
-        let band = |label: &str, below: f64, rgb| plot::Outline {
-            label: label.into(),
+        // the rating bands: below 20 % poor, 20-40 % acceptable (Rating::of)
+        let band = |label: String, below: f64, rgb| plot::Outline {
+            label,
             cells: eu.iter().map(|&e| e < below).collect(),
             rgb,
         };
         let outlines = vec![
-            band("EU < 40 % (fair or poor)", 40.0, (255, 255, 255)),
-            band("EU < 20 % (poor)", 20.0, (230, 25, 25)),
+            band(
+                format!("EU < {} % (acceptable or poor)", fmt(GOOD_PERCENT)),
+                GOOD_PERCENT,
+                (255, 255, 255),
+            ),
+            band(
+                format!("EU < {} % (poor)", fmt(ACCEPTABLE_PERCENT)),
+                ACCEPTABLE_PERCENT,
+                (230, 25, 25),
+            ),
         ];
         d.plot("eu_map", |out| {
             plot::heatmap(
@@ -624,27 +685,27 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
                     .map(|k| g * a0.values.len() + k)
                     .collect();
                 let lab = if groups > 1 {
-                    label(idx[0])
-                        .split(", ")
-                        .filter(|s| !s.starts_with(a0.parameter.rsplit('.').next().unwrap_or("")))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    // every axis but the last, which is the x axis
+                    assign(&file.axes[..file.axes.len() - 1], idx[0])
                 } else {
                     "EU".into()
                 };
-                XySeries::new(lab, a0.values.clone(), idx.iter().map(|&i| eu[i]).collect())
+                let scale = crate::run::names::quantity(&a0.parameter).scale;
+                let x = a0.values.iter().map(|v| v * scale).collect();
+                XySeries::new(lab, x, idx.iter().map(|&i| eu[i]).collect())
             })
             .collect();
         d.plot("eu", |out| {
             plot::lines(
                 out,
                 &LinePlot {
-                    title: "EUSAMA index (bands: 40 % good, 20 % poor)".into(),
-                    x_label: a0.parameter.clone(),
+                    title: "EUSAMA index with the rating bands".into(),
+                    x_label: crate::run::names::axis_label(&a0.parameter),
                     y_label: "EU [%]".into(),
                     series,
                     log_x: false,
                     log_y: false,
+                    bands: rating_bands(),
                 },
             )
         })?;

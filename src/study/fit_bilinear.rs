@@ -648,6 +648,7 @@ fn write(o: &FitBilinearOptions, s: &BilinearSearch) -> Result<()> {
                     series,
                     log_x: false,
                     log_y: false,
+                    bands: vec![],
                 },
             )
         })?;

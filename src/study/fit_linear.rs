@@ -596,6 +596,7 @@ fn write(
                 series,
                 log_x: false,
                 log_y: true,
+                bands: vec![],
             },
         )
     })?;
