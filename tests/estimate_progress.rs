@@ -63,7 +63,10 @@ fn estimate_writes_plain_progress_lines_when_redirected_and_none_with_quiet() {
     long_csv(&input, 150_000);
 
     let err = estimate(dir.path(), &input, "plain", false);
-    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("estimate: ")).collect();
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("estimate: "))
+        .collect();
     assert!(!lines.is_empty(), "no plain progress line:\n{err}");
     for l in &lines {
         // `estimate: <stage>: <share> % (<done>/<total> <unit>, <rate>, ETA ...), <t> elapsed`

@@ -75,7 +75,9 @@ fn peak_of(steps: usize, out: &std::path::Path) -> usize {
     let peak = PEAK.load(Ordering::Relaxed) - base;
     assert_eq!(r.variants, steps * steps);
     assert!(
-        r.metrics[0].iter().all(|m| m.a_w.is_finite() && m.a_w > 0.0),
+        r.metrics[0]
+            .iter()
+            .all(|m| m.a_w.is_finite() && m.a_w > 0.0),
         "every variant has its weighted comfort"
     );
     assert!(!r.fronts[0].is_empty());
