@@ -139,6 +139,7 @@ pub fn write(
                 series,
                 log_x: true,
                 log_y: false,
+                bands: vec![],
             },
         )?);
     }
@@ -312,6 +313,7 @@ pub fn write(
                 series,
                 log_x: false,
                 log_y: false,
+                bands: vec![],
             },
         )?);
     }
