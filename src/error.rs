@@ -99,6 +99,15 @@ pub enum Error {
     /// feature the shader does not support (the message says which).
     #[error("GPU: {0}")]
     Gpu(String),
+    /// Something this build leaves out: a Cargo feature (`gpu`, `plot`) that was off when it
+    /// was compiled (`cargo build --no-default-features`).
+    #[error("{what}: this frfsweep was built without the `{feature}` feature; rebuild with default features")]
+    FeatureMissing {
+        /// What asked for it, e.g. `--engine gpu`.
+        what: String,
+        /// The Cargo feature.
+        feature: &'static str,
+    },
     /// A command-line option with a value the command cannot use (the message names the flag).
     #[error("{option}: {reason}")]
     InvalidOption {

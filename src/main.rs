@@ -474,19 +474,7 @@ fn real_main() -> Result<()> {
         }
         Command::Default => print!("{}", frfsweep::sweep::DEFAULT_SWEEP),
         Command::Study(c) => frfsweep::study::cli::dispatch(c)?,
-        Command::Devices => {
-            print!("{}", frfsweep::engine::block::isa::describe_cpu());
-            let all = frfsweep::gpu::list_adapters();
-            if all.is_empty() {
-                println!("no GPU adapter (the CPU engine will be used)");
-            }
-            for a in all {
-                println!("{a}");
-                if a.unusable.is_none() {
-                    println!("{}", frfsweep::gpu::policy::Policy::for_adapter(&a));
-                }
-            }
-        }
+        Command::Devices => print!("{}", frfsweep::select::devices()),
         Command::Merge {
             shards,
             out,

@@ -102,6 +102,10 @@ pub fn run(file: &SweepFile, opts: &AnalyticOptions) -> Result<AnalyticReport> {
     let mut cols: Vec<Vec<f64>> = vec![f.clone()];
     npy::write_f64(&dir.join("frequency.npy"), &[f.len()], &f)?;
     let formats = super::plot_formats(&file.spec.outputs.formats);
+    let figures_skipped = plot::skipped(&formats);
+    if let Some(line) = &figures_skipped {
+        eprintln!("{line}");
+    }
     for r in analytic::Response::ALL {
         let g = frf.gain(r);
         let p = frf.phase_unwrapped_rad(r);
@@ -109,7 +113,7 @@ pub fn run(file: &SweepFile, opts: &AnalyticOptions) -> Result<AnalyticReport> {
         npy::write_f64(&dir.join(format!("phase_{}.npy", r.name())), &[f.len()], &p)?;
         header.push(format!("gain_{}", r.name()));
         header.push(format!("phase_{}", r.name()));
-        if !formats.is_empty() {
+        if !formats.is_empty() && figures_skipped.is_none() {
             plot::bode(
                 Output::new(dir.join(format!("bode_{}", r.name()))).formats(&formats),
                 &BodePlot {
@@ -143,11 +147,11 @@ pub fn run(file: &SweepFile, opts: &AnalyticOptions) -> Result<AnalyticReport> {
         natural_frequencies_hz: [modes[0].undamped_freq_hz, modes[1].undamped_freq_hz],
         damping_ratios: [modes[0].damping_ratio, modes[1].damping_ratio],
     };
-    write_model(&dir, &report)?;
+    write_model(&dir, &report, figures_skipped.as_deref())?;
     Ok(report)
 }
 
-fn write_model(dir: &Path, r: &AnalyticReport) -> Result<()> {
+fn write_model(dir: &Path, r: &AnalyticReport, figures_skipped: Option<&str>) -> Result<()> {
     let text = serde_json::to_string_pretty(&serde_json::json!({
         "model": r.model,
         "exact": r.exact,
@@ -155,6 +159,7 @@ fn write_model(dir: &Path, r: &AnalyticReport) -> Result<()> {
         "natural_frequencies_hz": r.natural_frequencies_hz,
         "damping_ratios": r.damping_ratios,
         "phase": "rad, unwrapped along frequency",
+        "figures_skipped": figures_skipped,
     }))
     .map_err(|e| Error::Other(e.to_string()))?;
     crate::output::write_string(&dir.join("model.json"), &text)

@@ -330,7 +330,9 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
             opts.nfft
         )
     };
-    if !formats.is_empty() {
+    if let Some(line) = plot::skipped(&formats) {
+        notes.push(line);
+    } else if !formats.is_empty() {
         if bode_points >= 2 {
             let written = plot::bode(
                 Output::new(o.out.join("bode")).formats(&formats),

@@ -2,11 +2,12 @@
 
 use std::path::{Path, PathBuf};
 
+#[cfg(feature = "plot")]
 use plotters::drawing::DrawingAreaErrorKind;
 
 /// Why a figure could not be drawn, independent of where it was going to be
-/// written. Returned by [`Figure::draw`](super::Figure::draw) when drawing
-/// onto a caller-supplied area; [`save`](super::save) and the convenience
+/// written. Returned by `Figure::draw` when drawing
+/// onto a caller-supplied area; `save` and the convenience
 /// functions turn it into a [`PlotError`] that names the output file.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum DrawError {
@@ -26,6 +27,7 @@ pub enum DrawError {
     Backend(String),
 }
 
+#[cfg(feature = "plot")]
 impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for DrawError {
     fn from(e: DrawingAreaErrorKind<E>) -> Self {
         DrawError::Backend(e.to_string())
@@ -70,6 +72,13 @@ pub enum PlotError {
         /// Underlying I/O error.
         source: std::io::Error,
     },
+    /// This build has no `plot` feature (`cargo build --no-default-features`): nothing is
+    /// drawn.
+    #[error("plot {}: this frfsweep was built without the `plot` feature; rebuild with default features", .path.display())]
+    Disabled {
+        /// The output path stem.
+        path: PathBuf,
+    },
     /// No output format was requested.
     #[error("plot {}: no output format requested", .path.display())]
     NoFormats {
@@ -85,7 +94,8 @@ impl PlotError {
             PlotError::Draw { path, .. }
             | PlotError::Encode { path, .. }
             | PlotError::Io { path, .. }
-            | PlotError::NoFormats { path } => path,
+            | PlotError::NoFormats { path }
+            | PlotError::Disabled { path } => path,
         }
     }
 

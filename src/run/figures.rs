@@ -41,20 +41,36 @@ fn spread(len: usize, n: usize) -> Vec<usize> {
     (0..n).map(|k| k * (len - 1) / (n - 1)).collect()
 }
 
-/// Writes every figure that fits the run; returns the file names.
+/// The figure formats (`png`, `svg`) among the file's `outputs.formats`.
+fn formats(file: &SweepFile) -> Vec<Format> {
+    let fm = &file.spec.outputs.formats;
+    [("png", Format::Png), ("svg", Format::Svg)]
+        .iter()
+        .filter(|(n, _)| fm.iter().any(|f| f == n))
+        .map(|&(_, f)| f)
+        .collect()
+}
+
+/// The manifest's `figures_skipped`: why the figures the file asks for are not in the
+/// directory (a build without the `plot` feature), `None` when nothing was skipped.
+pub fn skipped(file: &SweepFile) -> Option<String> {
+    plot::skipped(&formats(file))
+}
+
+/// Writes every figure that fits the run; returns the file names. In a build without the
+/// `plot` feature it writes none and prints the line [`skipped`] returns.
 pub fn write(
     dir: &Path,
     file: &SweepFile,
     res: &SweepResults,
     validation: Option<&Validation>,
 ) -> Result<Vec<String>> {
-    let fm = &file.spec.outputs.formats;
-    let formats: Vec<Format> = [("png", Format::Png), ("svg", Format::Svg)]
-        .iter()
-        .filter(|(n, _)| fm.iter().any(|f| f == n))
-        .map(|&(_, f)| f)
-        .collect();
+    let formats = formats(file);
     if formats.is_empty() {
+        return Ok(vec![]);
+    }
+    if let Some(line) = plot::skipped(&formats) {
+        eprintln!("{line}");
         return Ok(vec![]);
     }
     let out = |stem: &str| Output::new(dir.join(stem)).formats(&formats);

@@ -720,6 +720,7 @@ pub fn write(
             "responses": v.agreement,
         })),
         "results": super::summary::results(file, res),
+        "figures_skipped": super::figures::skipped(file),
         "files": files,
     });
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Other(e.to_string()))?;

@@ -45,21 +45,33 @@ pub struct StudyDir {
     figures: Vec<String>,
     tables: Vec<Table>,
     formats: Vec<Format>,
+    figures_skipped: Option<String>,
     started: SystemTime,
     t0: Instant,
 }
 
 impl StudyDir {
     /// Creates `dir` (and removes an old manifest, so an interrupted study never looks
-    /// complete); figures in `formats`.
+    /// complete); figures in `formats`. A build without the `plot` feature draws none: it says
+    /// so once on stderr and in the manifest's `figures_skipped`.
     pub fn create(dir: &Path, formats: &[Format]) -> Result<Self> {
         crate::run::writer::prepare(dir)?;
+        let figures_skipped = crate::plot::skipped(formats);
+        if let Some(line) = &figures_skipped {
+            eprintln!("{line}");
+        }
+        let formats = if figures_skipped.is_some() {
+            vec![]
+        } else {
+            formats.to_vec()
+        };
         Ok(Self {
             dir: dir.to_path_buf(),
             files: vec![],
             figures: vec![],
             tables: vec![],
-            formats: formats.to_vec(),
+            formats,
+            figures_skipped,
             started: SystemTime::now(),
             t0: Instant::now(),
         })
@@ -157,6 +169,7 @@ impl StudyDir {
             "summary": summary,
             "tables": self.tables,
             "figures": self.figures,
+            "figures_skipped": self.figures_skipped,
             "files": self.files,
         });
         let text =

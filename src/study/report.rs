@@ -37,6 +37,9 @@ pub struct Report {
     pub tables: Vec<ReportTable>,
     /// PNG figures (file names in the directory).
     pub figures: Vec<String>,
+    /// Why the figures asked for are missing (the manifest's `figures_skipped`: a build
+    /// without the `plot` feature), if they are.
+    pub figures_skipped: Option<String>,
     /// The sweep file the run read (a run's `spec_text`, else a `.toml` in the directory).
     pub sweep_text: Option<String>,
     /// Every file with its size (bytes).
@@ -405,11 +408,16 @@ pub fn build(dir: &Path) -> Result<Report> {
                 .find(|(n, _)| n.ends_with(".toml"))
                 .and_then(|(n, _)| std::fs::read_to_string(dir.join(n)).ok())
         });
+    let figures_skipped = m
+        .get("figures_skipped")
+        .and_then(Value::as_str)
+        .map(String::from);
     Ok(Report {
         title,
         kind,
         tables,
         figures,
+        figures_skipped,
         sweep_text,
         files,
     })
@@ -500,6 +508,9 @@ pub fn markdown(r: &Report, dir: &Path) -> String {
         }
         s.push('\n');
     }
+    if let Some(why) = &r.figures_skipped {
+        let _ = writeln!(s, "## Figures\n\nNone: {}\n", md_escape(why));
+    }
     if !r.figures.is_empty() {
         let _ = writeln!(s, "## Figures\n");
         for f in &r.figures {
@@ -559,6 +570,9 @@ pre {{ background: #f6f6f6; border: 1px solid #ddd; padding: 0.6em; overflow-x: 
             s.push_str("</tr>\n");
         }
         s.push_str("</table>\n");
+    }
+    if let Some(why) = &r.figures_skipped {
+        let _ = writeln!(s, "<h2>Figures</h2>\n<p>None: {}</p>", html_escape(why));
     }
     if !r.figures.is_empty() {
         s.push_str("<h2>Figures</h2>\n");

@@ -7,71 +7,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::{data_range, usable, Axis};
 use super::{
-    draw_mesh, frame, save, viridis, DrawError, Figure, MeshSpec, Output, PlotError, Theme,
+    draw_mesh, frame, save, viridis, DrawError, Figure, HeatMap, MeshSpec, Output, PlotError, Theme,
 };
-
-/// A value `z` on a grid of `x` × `y` axis values.
-///
-/// Each cell is a rectangle centred on its axis values and reaching to the
-/// midpoints between neighbours: geometric midpoints on logarithmic axes,
-/// arithmetic ones on linear axes (outer cells extend symmetrically).
-/// Colours follow viridis over `z` (logarithmically when `log_z`); NaN cells
-/// (and non-positive ones when `log_z`) are left blank.
-#[derive(Debug, Clone, PartialEq)]
-pub struct HeatMap {
-    /// Title above the plot (empty: none).
-    pub title: String,
-    /// Column axis values, strictly increasing (e.g. frequencies in Hz).
-    pub x: Vec<f64>,
-    /// Row axis values, strictly increasing (e.g. excitation amplitudes).
-    pub y: Vec<f64>,
-    /// Row-major values, `z[iy * x.len() + ix]`, length `x.len() * y.len()`.
-    pub z: Vec<f64>,
-    /// Column axis label, e.g. `Frequency [Hz]`.
-    pub x_label: String,
-    /// Row axis label, e.g. `Road amplitude [mm]`.
-    pub y_label: String,
-    /// Colour bar label with units, e.g. `Gain [-]`.
-    pub z_label: String,
-    /// Logarithmic column axis.
-    pub log_x: bool,
-    /// Logarithmic row axis.
-    pub log_y: bool,
-    /// Logarithmic colour scale.
-    pub log_z: bool,
-    /// Regions outlined on top of the cells (lift-off, bump-stop contact), with a legend.
-    pub outlines: Vec<Outline>,
-}
-
-/// A region of cells drawn as its outline: the edges between a cell in the region and one
-/// outside it (or the map's border).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Outline {
-    /// Legend entry, e.g. `wheel lift-off`.
-    pub label: String,
-    /// Row-major like [`HeatMap::z`]: whether the cell is in the region.
-    pub cells: Vec<bool>,
-    /// Line colour (RGB).
-    pub rgb: (u8, u8, u8),
-}
-
-impl Default for HeatMap {
-    fn default() -> Self {
-        HeatMap {
-            title: String::new(),
-            x: Vec::new(),
-            y: Vec::new(),
-            z: Vec::new(),
-            x_label: "Frequency [Hz]".to_string(),
-            y_label: String::new(),
-            z_label: String::new(),
-            log_x: true,
-            log_y: false,
-            log_z: false,
-            outlines: vec![],
-        }
-    }
-}
 
 /// Writes `map` as `<stem>.png` and `<stem>.svg` (or as `out` says) and
 /// returns the files written.

@@ -9,84 +9,8 @@ use plotters::prelude::*;
 use super::axis::{data_range, usable, Axis};
 use super::{
     best_legend_corner, draw_legend, draw_mesh, draw_series, frame, save, segments, series_color,
-    DrawError, Figure, LineStyle, MeshSpec, Output, PlotError, Theme,
+    DrawError, Figure, LinePlot, MeshSpec, Output, PlotError, ScatterPlot, Theme,
 };
-
-/// One curve of a [`LinePlot`].
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct XySeries {
-    /// Legend text (empty: no legend entry).
-    pub label: String,
-    /// x values.
-    pub x: Vec<f64>,
-    /// y values, same length as `x`.
-    pub y: Vec<f64>,
-    /// Line style.
-    pub style: LineStyle,
-}
-
-impl XySeries {
-    /// Solid series.
-    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
-        XySeries {
-            label: label.into(),
-            x,
-            y,
-            style: LineStyle::Solid,
-        }
-    }
-
-    /// Sets the line style.
-    pub fn style(mut self, style: LineStyle) -> Self {
-        self.style = style;
-        self
-    }
-}
-
-/// Curves over a common x axis.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct LinePlot {
-    /// Title above the plot (empty: none).
-    pub title: String,
-    /// x axis label with units.
-    pub x_label: String,
-    /// y axis label with units.
-    pub y_label: String,
-    /// Curves, coloured in order from [`PALETTE`](super::PALETTE).
-    pub series: Vec<XySeries>,
-    /// Logarithmic x axis.
-    pub log_x: bool,
-    /// Logarithmic y axis.
-    pub log_y: bool,
-}
-
-/// Points with a highlighted subset drawn on top, e.g. all design variants
-/// with their Pareto front.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct ScatterPlot {
-    /// Title above the plot (empty: none).
-    pub title: String,
-    /// x axis label with units.
-    pub x_label: String,
-    /// y axis label with units.
-    pub y_label: String,
-    /// x of every point.
-    pub x: Vec<f64>,
-    /// y of every point, same length as `x`.
-    pub y: Vec<f64>,
-    /// Legend text for all points (empty: no legend entry).
-    pub label: String,
-    /// Indices into `x`/`y` of the highlighted points.
-    pub highlight: Vec<usize>,
-    /// Legend text for the highlighted points.
-    pub highlight_label: String,
-    /// Join the highlighted points with a line, in order of increasing x.
-    pub connect_highlight: bool,
-    /// Logarithmic x axis.
-    pub log_x: bool,
-    /// Logarithmic y axis.
-    pub log_y: bool,
-}
 
 /// Writes `plot` as `<stem>.png` and `<stem>.svg` (or as `out` says) and
 /// returns the files written.

@@ -10,11 +10,11 @@ use std::sync::Once;
 
 use plotters::style::FontStyle;
 
-use super::error::DrawError;
+use super::DrawError;
 
 /// DejaVu Sans 2.37 (Debian `fonts-dejavu-core`), Bitstream Vera licence with
 /// public-domain DejaVu changes; see `assets/fonts/DejaVuSans-LICENSE.txt`.
-pub static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+pub static DEJAVU_SANS: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 
 /// Font family name every plot uses. Registered as plotters' generic
 /// `sans-serif` family, so plotters' own defaults pick the embedded font too.
