@@ -89,7 +89,11 @@ fn run_writes_a_complete_directory_listed_in_its_manifest() {
         frfsweep::output::npy::read_f64(&out.join("gain_sprung_displacement.npy")).unwrap();
     assert_eq!(shape, vec![2, 3]);
     assert!(gain.iter().all(|g| g.is_finite() && *g > 0.0));
-    assert!(out.join("map_gain_tire_force.png").exists());
+    // figures only in a build with the `plot` feature (tests/cpu_only.rs: without it)
+    assert_eq!(
+        out.join("map_gain_tire_force.png").exists(),
+        cfg!(feature = "plot")
+    );
     // no temporary file left behind
     for e in std::fs::read_dir(&out).unwrap() {
         let name = e.unwrap().file_name().into_string().unwrap();
@@ -206,5 +210,8 @@ fn analytic_writes_bode_data_of_a_linear_file() {
         frfsweep::output::npy::read_f64(&out.join("gain_sprung_displacement.npy")).unwrap();
     assert_eq!(shape, vec![50]);
     assert!((g[0] - 1.0).abs() < 0.01, "static gain {}", g[0]);
-    assert!(out.join("bode_tire_force.png").exists());
+    assert_eq!(
+        out.join("bode_tire_force.png").exists(),
+        cfg!(feature = "plot")
+    );
 }

@@ -506,7 +506,10 @@ fn a_reused_out_is_refused_and_overwrite_clears_only_frfsweeps_files() {
     let o = out.to_str().unwrap();
     let (ok, msg) = run(&["run", two, "--quiet", "--out", o]);
     assert!(ok, "{msg}");
-    assert!(out.join("map_gain_tire_force.svg").exists());
+    assert_eq!(
+        out.join("map_gain_tire_force.svg").exists(),
+        cfg!(feature = "plot")
+    );
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
     std::fs::write(out.join("gain.txt"), "mine too").unwrap();
     let before = tree_unlocked(&out);

@@ -492,6 +492,7 @@ fn estimate_refuses_inputs_that_are_nan_in_every_bin() {
 }
 
 #[test]
+#[cfg(feature = "plot")]
 fn estimate_of_one_sample_segments_writes_data_and_skips_figures() {
     let dir = tempfile::tempdir().unwrap();
     let csv = measured(dir.path());
@@ -547,7 +548,8 @@ fn estimate_refuses_a_used_out_and_overwrite_replaces_it() {
     assert!(ok, "{err}");
     let first = entries(&out);
     assert!(
-        first.contains(&"h1_gain_a_b.npy".to_string()) && first.contains(&"bode.png".to_string())
+        first.contains(&"h1_gain_a_b.npy".to_string())
+            && first.contains(&"bode.png".to_string()) == cfg!(feature = "plot")
     );
     let m: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();

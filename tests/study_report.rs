@@ -46,7 +46,13 @@ fn report_of_a_run_directory() {
     );
     let md = std::fs::read_to_string(&r.markdown).unwrap();
     let html = std::fs::read_to_string(&r.html).unwrap();
-    assert!(!r.report.figures.is_empty());
+    // without the `plot` feature: no figures, and the report says why
+    assert_eq!(r.report.figures.is_empty(), !cfg!(feature = "plot"));
+    assert_eq!(
+        html.contains("<h2>Figures</h2>\n<p>None: figures (png, svg) skipped"),
+        !cfg!(feature = "plot"),
+        "{html}"
+    );
     for f in &r.report.figures {
         assert!(f.ends_with(".png"));
         assert!(md.contains(&format!("]({f})")), "{f} not in report.md");
@@ -106,7 +112,10 @@ fn study_commands_run_from_their_flags_and_report() {
     for b in fit["fits"].as_array().unwrap() {
         assert_eq!(b["coefficient_n_s_per_m"].as_f64().unwrap(), 1500.0, "{b}");
     }
-    assert!(out.join("fig11_tire_force.png").exists());
+    assert_eq!(
+        out.join("fig11_tire_force.png").exists(),
+        cfg!(feature = "plot")
+    );
     assert!(!out.join("fig11_tire_force.svg").exists());
     dispatch(parse(&["report", o]).unwrap()).unwrap();
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
@@ -114,7 +123,10 @@ fn study_commands_run_from_their_flags_and_report() {
         md.contains("Best linear damping coefficient per band"),
         "{md}"
     );
-    assert!(md.contains("![fig11_tire_force.png](fig11_tire_force.png)"));
+    assert_eq!(
+        md.contains("![fig11_tire_force.png](fig11_tire_force.png)"),
+        cfg!(feature = "plot")
+    );
     assert!(
         md.contains("| whole band | 0.5 - 25 | 1600 | 1500 | 0 |"),
         "{md}"
