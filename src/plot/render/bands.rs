@@ -6,32 +6,7 @@ use plotters::prelude::*;
 
 use super::axis::Axis;
 use super::{Chart, DrawError, Theme};
-
-/// One band of y values `[from, to)` in the y axis's unit (an infinite end reaches the axis's
-/// edge), shaded in `rgb` and named in the legend.
-#[derive(Debug, Clone, PartialEq)]
-pub struct YBand {
-    /// Legend text, e.g. `good (EU >= 40 %)`.
-    pub label: String,
-    /// Lower edge (y unit; `-inf`: the axis's bottom).
-    pub from: f64,
-    /// Upper edge (y unit; `inf`: the axis's top).
-    pub to: f64,
-    /// Shading colour (drawn at 18 % opacity under the curves).
-    pub rgb: (u8, u8, u8),
-}
-
-impl YBand {
-    /// A band `[from, to)` named `label`, shaded in `rgb`.
-    pub fn new(label: impl Into<String>, from: f64, to: f64, rgb: (u8, u8, u8)) -> Self {
-        Self {
-            label: label.into(),
-            from,
-            to,
-            rgb,
-        }
-    }
-}
+use crate::plot::YBand;
 
 /// The finite band edges, which the y axis should cover so that every boundary shows.
 pub(crate) fn edges(bands: &[YBand]) -> impl Iterator<Item = f64> + '_ {
