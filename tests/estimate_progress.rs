@@ -40,7 +40,12 @@ fn estimate(dir: &std::path::Path, input: &std::path::Path, out: &str, quiet: bo
             "--resolution",
             "1",
             "--formats",
-            "png",
+            // a build without figures would print that it skips them, even with --quiet
+            if cfg!(feature = "plot") {
+                "png"
+            } else {
+                "none"
+            },
             "--out",
         ])
         .arg(dir.join(out))
