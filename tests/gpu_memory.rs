@@ -7,43 +7,16 @@
 mod common;
 use common::ReplaceOnce;
 mod gpu_support;
+mod heap_support;
 
 use frfsweep::engine::Engine;
 use frfsweep::gpu::MirrorF32Engine;
 use frfsweep::run;
 use frfsweep::sweep::SweepFile;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-/// The system allocator, counting the bytes in use and their peak.
-struct Counting;
-
-static IN_USE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: every method forwards to the system allocator with the caller's arguments; the
-// counters are atomics and allocate nothing.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        // SAFETY: forwarded to the system allocator with the caller's layout
-        let p = unsafe { System.alloc(layout) };
-        if !p.is_null() {
-            let now = IN_USE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
-            PEAK.fetch_max(now, Ordering::Relaxed);
-        }
-        p
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `alloc` above with this layout
-        unsafe { System.dealloc(ptr, layout) };
-        IN_USE.fetch_sub(layout.size(), Ordering::Relaxed);
-    }
-}
-
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
+static ALLOCATOR: heap_support::Counting = heap_support::Counting;
 
 /// One measurement at a time (the counters are process-wide).
 static SERIAL: Mutex<()> = Mutex::new(());
@@ -66,10 +39,8 @@ fn welch_chirp(seconds: f64) -> String {
 fn peak_of(engine: &dyn Engine, seconds: f64) -> usize {
     let file = SweepFile::parse("welch-memory", &welch_chirp(seconds)).unwrap();
     let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let base = IN_USE.load(Ordering::Relaxed);
-    PEAK.store(base, Ordering::Relaxed);
-    let r = run::simulate_on(engine, &file, &common::quiet()).unwrap();
-    let peak = PEAK.load(Ordering::Relaxed) - base;
+    let (r, peak) =
+        heap_support::peak_during(|| run::simulate_on(engine, &file, &common::quiet()).unwrap());
     assert_eq!(r.variants.len(), 4);
     assert!(r.variants.iter().all(|v| v.spectra.is_some()));
     peak

@@ -113,29 +113,7 @@ fn bla_distortion_grows_with_amplitude_and_matches_the_describing_function() {
     assert_eq!(b.shape, vec![3]);
     // the describing function at three lines, sine amplitude sqrt(2) rms (the same RMS)
     let lines = [2.0, 5.0, 8.0];
-    let df_text = std::fs::read_to_string("sweeps/paper-nonlinear.toml").unwrap();
-    let (head, rest) = df_text.split_at(df_text.find("[excitation]").unwrap());
-    let outputs = rest[rest.find("[outputs]").unwrap()..]
-        .replace_once("histogram = { bins = 60, min = -0.12, max = 0.12 }", "")
-        .replace_once(
-            "formats = [\"npy\", \"csv\", \"png\", \"svg\"]",
-            "formats = [\"npy\"]",
-        );
-    let amps: Vec<String> = rms.iter().map(|a| format!("{}", a * 2f64.sqrt())).collect();
-    let fs: Vec<String> = lines.iter().map(|f| format!("{f}")).collect();
-    let df_file = SweepFile::parse(
-        "df.toml",
-        &format!(
-            "{head}\n[excitation]\nkind = \"stepped-sine\"\namplitude = 0.001\nfrequency = 1.0\n\
-             settle_cycles = 20\nmeasure_cycles = 10\n\n[integration]\ndt = 0.00025\noutput_rate = 250.0\n\n\
-             [[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [{}]\n\n\
-             [[axis]]\nparameter = \"excitation.frequency\"\nvalues = [{}]\n\n{outputs}",
-            amps.join(", "),
-            fs.join(", ")
-        ),
-    )
-    .unwrap();
-    let df = run::simulate(&df_file, &common::quiet()).unwrap();
+    let df = describing_function(&rms, &lines);
     for (k, r) in res.responses.iter().enumerate() {
         let x = &b.responses[k];
         let level: Vec<f64> = (0..3)
@@ -177,6 +155,28 @@ fn bla_distortion_grows_with_amplitude_and_matches_the_describing_function() {
     }
 }
 
+/// The stepped-sine describing function of the paper car at the sine amplitudes of the same
+/// RMS as `rms` (m; amplitude sqrt(2) rms) and the frequencies `lines` (Hz), 20 settling and
+/// 10 fitted cycles: variants in `[amplitude, frequency]` order.
+fn describing_function(rms: &[f64], lines: &[f64]) -> run::SweepResults {
+    let (head, outputs) = paper_car_and_outputs();
+    let amps: Vec<String> = rms.iter().map(|a| format!("{}", a * 2f64.sqrt())).collect();
+    let fs: Vec<String> = lines.iter().map(|f| format!("{f}")).collect();
+    let df_file = SweepFile::parse(
+        "df.toml",
+        &format!(
+            "{head}\n[excitation]\nkind = \"stepped-sine\"\namplitude = 0.001\nfrequency = 1.0\n\
+             settle_cycles = 20\nmeasure_cycles = 10\n\n[integration]\ndt = 0.00025\noutput_rate = 250.0\n\n\
+             [[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [{}]\n\n\
+             [[axis]]\nparameter = \"excitation.frequency\"\nvalues = [{}]\n\n{outputs}",
+            amps.join(", "),
+            fs.join(", ")
+        ),
+    )
+    .unwrap();
+    run::simulate(&df_file, &common::quiet()).unwrap()
+}
+
 /// The paper car's `[vehicle]`..`[tire]` text and its `[outputs]` table with npy only.
 fn paper_car_and_outputs() -> (String, String) {
     let text = std::fs::read_to_string("sweeps/paper-nonlinear.toml").unwrap();
@@ -205,21 +205,7 @@ fn narrow_band_bla_matches_the_describing_function_within_the_distortion_level()
     let (head, outputs) = paper_car_and_outputs();
     let rms = [0.001, 0.01];
     let lines = [2.0, 5.0, 8.0];
-    let amps: Vec<String> = rms.iter().map(|a| format!("{}", a * 2f64.sqrt())).collect();
-    let fs: Vec<String> = lines.iter().map(|f| format!("{f}")).collect();
-    let df_file = SweepFile::parse(
-        "df.toml",
-        &format!(
-            "{head}\n[excitation]\nkind = \"stepped-sine\"\namplitude = 0.001\nfrequency = 1.0\n\
-             settle_cycles = 20\nmeasure_cycles = 10\n\n[integration]\ndt = 0.00025\noutput_rate = 250.0\n\n\
-             [[axis]]\nparameter = \"excitation.amplitude\"\nvalues = [{}]\n\n\
-             [[axis]]\nparameter = \"excitation.frequency\"\nvalues = [{}]\n\n{outputs}",
-            amps.join(", "),
-            fs.join(", ")
-        ),
-    )
-    .unwrap();
-    let df = run::simulate(&df_file, &common::quiet()).unwrap();
+    let df = describing_function(&rms, &lines);
     let values: Vec<String> = rms.iter().map(|a| format!("{a}")).collect();
     for (i, &f) in lines.iter().enumerate() {
         let text = format!(

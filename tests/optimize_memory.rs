@@ -4,39 +4,13 @@
 //! once: 474-491 MB for the 1,600 dampers of `sweeps/paper-optimize.toml`). Measured with a
 //! counting allocator, no wall clock.
 
+mod heap_support;
+
 use frfsweep::study::optimize::{self, OptimizeOptions, RoadHolding};
 use frfsweep::sweep::SweepFile;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// The system allocator, counting the bytes in use and their peak.
-struct Counting;
-
-static IN_USE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: every method forwards to the system allocator with the caller's arguments; the
-// counters are atomics and allocate nothing.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        // SAFETY: forwarded to the system allocator with the caller's layout
-        let p = unsafe { System.alloc(layout) };
-        if !p.is_null() {
-            let now = IN_USE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
-            PEAK.fetch_max(now, Ordering::Relaxed);
-        }
-        p
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `alloc` above with this layout
-        unsafe { System.dealloc(ptr, layout) };
-        IN_USE.fetch_sub(layout.size(), Ordering::Relaxed);
-    }
-}
 
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
+static ALLOCATOR: heap_support::Counting = heap_support::Counting;
 
 /// `sweeps/paper-optimize.toml` with a `steps x steps` damper grid and a 4 s road (1 s
 /// settling).
@@ -69,10 +43,7 @@ fn peak_of(steps: usize, out: &std::path::Path) -> usize {
         out: out.to_path_buf(),
         formats: vec![],
     };
-    let base = IN_USE.load(Ordering::Relaxed);
-    PEAK.store(base, Ordering::Relaxed);
-    let r = optimize::run(&o).unwrap();
-    let peak = PEAK.load(Ordering::Relaxed) - base;
+    let (r, peak) = heap_support::peak_during(|| optimize::run(&o).unwrap());
     assert_eq!(r.variants, steps * steps);
     assert!(
         r.metrics[0]
