@@ -170,16 +170,12 @@ pub fn simulate_planned(
     opts: &RunOptions,
     plans: Vec<Plan>,
 ) -> Result<SweepResults> {
-    let record: std::collections::HashSet<usize> =
-        file.spec.outputs.record.iter().copied().collect();
-    let mut roads = RoadCache::default();
     let mut variants = Vec::with_capacity(file.len());
     let start = Instant::now();
-    let batch = opts.batch_size.max(1);
-    for lo in (0..file.len()).step_by(batch) {
-        let hi = (lo + batch).min(file.len());
-        variants.extend(integrate(engine, file, lo..hi, &record, &mut roads, false)?);
-    }
+    each_batch(engine, file, opts.batch_size, |_, v| {
+        variants.extend(v);
+        Ok(())
+    })?;
     let integrate_seconds = start.elapsed().as_secs_f64();
     Ok(SweepResults {
         responses: plans[0].responses.clone(),
@@ -202,7 +198,7 @@ pub fn simulate_planned(
 pub fn simulate_batches(
     file: &SweepFile,
     batch: usize,
-    mut each: impl FnMut(usize, Vec<VariantMetrics>) -> Result<()>,
+    each: impl FnMut(usize, Vec<VariantMetrics>) -> Result<()>,
 ) -> Result<()> {
     let engine = crate::select::cpu(file.spec.integration.precision)?;
     let steps: Vec<u64> = (0..file.len())
@@ -210,14 +206,28 @@ pub fn simulate_batches(
         .map(|i| file.plan(i).map(|p| p.steps))
         .collect::<Result<_>>()?;
     crate::engine::progress::expect(file.len() as u64, steps.iter().sum());
+    each_batch(engine.as_ref(), file, batch, each)
+}
+
+/// Integrates the variants of `file` on `engine` `batch` at a time (roads shared through one
+/// cache), handing each batch's results and the index of its first variant to `each` before
+/// the next batch starts: the loop of [`simulate_planned`] and [`simulate_batches`].
+fn each_batch(
+    engine: &dyn Engine,
+    file: &SweepFile,
+    batch: usize,
+    mut each: impl FnMut(usize, Vec<VariantMetrics>) -> Result<()>,
+) -> Result<()> {
     let record: std::collections::HashSet<usize> =
         file.spec.outputs.record.iter().copied().collect();
     let mut roads = RoadCache::default();
     let batch = batch.max(1);
     for lo in (0..file.len()).step_by(batch) {
         let hi = (lo + batch).min(file.len());
-        let results = integrate(engine.as_ref(), file, lo..hi, &record, &mut roads, false)?;
-        each(lo, results)?;
+        each(
+            lo,
+            integrate(engine, file, lo..hi, &record, &mut roads, false)?,
+        )?;
     }
     Ok(())
 }
