@@ -467,7 +467,7 @@ fn real_main() -> Result<()> {
             );
             // a rate measured here, on the engine `run --engine cpu` uses
             let engine = frfsweep::select::cpu(f.spec.integration.precision)?;
-            let cal = frfsweep::run::calibrate::calibrate(engine.as_ref(), &f)?;
+            let cal = frfsweep::run::calibrate::calibrate(engine.as_ref(), &f, est.batch)?;
             println!(
                 "  estimated time: about {} at {:.2e} variant-steps/s, the rate measured here by a calibration run ({} variants, {:.2e} variant-steps on {} in {:.2} s)",
                 budget::duration(est.steps_total / cal.rate()),
