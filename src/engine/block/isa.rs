@@ -440,6 +440,12 @@ mod tests {
             ("lanes/x86/mod.rs", include_str!("lanes/x86/mod.rs")),
             ("lanes/x86/avx512.rs", include_str!("lanes/x86/avx512.rs")),
             ("lanes/x86/avx2.rs", include_str!("lanes/x86/avx2.rs")),
+            ("lanes/x86/sse2.rs", include_str!("lanes/x86/sse2.rs")),
+            ("lanes/aarch64/mod.rs", include_str!("lanes/aarch64/mod.rs")),
+            (
+                "lanes/aarch64/neon.rs",
+                include_str!("lanes/aarch64/neon.rs"),
+            ),
         ];
         for (name, text) in files {
             assert!(!text.contains(attr), "{name} enables features of its own");

@@ -35,7 +35,7 @@ use isa::Target;
 use kernel::{Fixed, Lanes, State, ANCHOR_STEPS, CHECK_SUBS, CHECK_SUBS_LONG};
 #[cfg(target_arch = "x86_64")]
 use lanes::{Avx2D, Avx2S, Avx512D, Avx512S};
-use lanes::{Real, Scalar, Simd, Vx, X2};
+use lanes::{PortableD, PortableS, Real, Simd, Vx, X2};
 use observe::{LaneObservers, ObserverSetup};
 use params::{Params, Profile};
 use rayon::prelude::*;
@@ -155,7 +155,7 @@ pub const LANES_PORTABLE_F32: usize = 16;
 pub const LANES_REGISTER_AVX512_F64: usize = 8;
 /// Lanes of a one-register block, AVX2, f64.
 pub const LANES_REGISTER_AVX2_F64: usize = 4;
-/// Lanes of a one-register block, portable, f64 (two scalars interleaved).
+/// Lanes of a one-register block, portable, f64 (one SSE2 or NEON register).
 pub const LANES_REGISTER_PORTABLE_F64: usize = 2;
 
 impl super::Engine for BlockEngine {
@@ -187,7 +187,7 @@ impl super::Engine for BlockEngine {
                 run_with::<Avx2D, Avx2D, LANES_REGISTER_AVX2_F64, isa::Avx2>(jobs, p)
             }
             (Precision::F64, Isa::Portable) if small => {
-                run_with::<X2<Scalar<f64>>, Scalar<f64>, LANES_REGISTER_PORTABLE_F64, isa::Portable>(
+                run_with::<PortableD, PortableD, LANES_REGISTER_PORTABLE_F64, isa::Portable>(
                     jobs, p,
                 )
             }
@@ -208,10 +208,10 @@ impl super::Engine for BlockEngine {
                 run_with::<X2<Avx2S>, Avx2D, LANES_AVX2_F32, isa::Avx2>(jobs, p)
             }
             (Precision::F64, _) => {
-                run_with::<X2<Scalar<f64>>, Scalar<f64>, LANES_PORTABLE_F64, isa::Portable>(jobs, p)
+                run_with::<PortableD, PortableD, LANES_PORTABLE_F64, isa::Portable>(jobs, p)
             }
             (Precision::F32, _) => {
-                run_with::<X2<Scalar<f32>>, Scalar<f64>, LANES_PORTABLE_F32, isa::Portable>(jobs, p)
+                run_with::<X2<PortableS>, PortableD, LANES_PORTABLE_F32, isa::Portable>(jobs, p)
             }
         })
     }

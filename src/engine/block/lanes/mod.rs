@@ -1,6 +1,7 @@
 //! SIMD registers for the kernel: one trait, [`Simd`], implemented with explicit intrinsics
-//! for AVX-512 (`zmm`, 8 f64 / 16 f32 lanes) and AVX2 + FMA (`ymm`, 4 / 8), a scalar fallback
-//! for every other target, and [`X2`], which pairs two registers so that two independent lane
+//! for AVX-512 (`zmm`, 8 f64 / 16 f32 lanes), AVX2 + FMA (`ymm`, 4 / 8) and the targets'
+//! baselines, SSE2 on x86-64 and NEON on aarch64 (`xmm`/`v`, 2 / 4: the portable path), a
+//! scalar fallback for every other target, and [`X2`], which pairs two registers so that two independent lane
 //! chunks are interleaved instruction by instruction.
 //!
 //! Explicit intrinsics rather than element loops: with loops, LLVM's SLP vectorizer repacks the
@@ -579,12 +580,39 @@ impl<S: Simd> Neg for Vx<S> {
 }
 
 mod portable;
-pub use portable::{Scalar, X2};
+#[cfg(any(test, not(any(target_arch = "x86_64", target_arch = "aarch64"))))]
+pub use portable::Scalar;
+pub use portable::X2;
 
 #[cfg(target_arch = "x86_64")]
 mod x86;
 #[cfg(target_arch = "x86_64")]
-pub use x86::{Avx2D, Avx2S, Avx512D, Avx512S};
+pub use x86::{Avx2D, Avx2S, Avx512D, Avx512S, Sse2D, Sse2S};
+
+#[cfg(target_arch = "aarch64")]
+mod aarch64;
+#[cfg(target_arch = "aarch64")]
+pub use aarch64::{NeonD, NeonS};
+
+/// The portable path's f64 register: the target's baseline SIMD, which needs no feature check
+/// (x86-64: SSE2, 2 lanes; aarch64: NEON, 2 lanes), else two scalars back to back.
+#[cfg(target_arch = "x86_64")]
+pub type PortableD = Sse2D;
+/// The portable path's f64 register (NEON, 2 lanes).
+#[cfg(target_arch = "aarch64")]
+pub type PortableD = NeonD;
+/// The portable path's f64 register (two scalars back to back).
+#[cfg(not(any(target_arch = "x86_64", target_arch = "aarch64")))]
+pub type PortableD = X2<Scalar<f64>>;
+/// The portable path's f32 register (x86-64: SSE2, 4 lanes).
+#[cfg(target_arch = "x86_64")]
+pub type PortableS = Sse2S;
+/// The portable path's f32 register (NEON, 4 lanes).
+#[cfg(target_arch = "aarch64")]
+pub type PortableS = NeonS;
+/// The portable path's f32 register (two scalars back to back).
+#[cfg(not(any(target_arch = "x86_64", target_arch = "aarch64")))]
+pub type PortableS = X2<Scalar<f32>>;
 
 #[cfg(test)]
 mod tests;

@@ -1,18 +1,23 @@
-//! The portable registers: [`Scalar`] (one lane, the fallback on every target and the
-//! reference for the SIMD impls' semantics) and [`X2`] (two registers issued back to back).
+//! The portable registers: [`Scalar`] (one lane, the fallback on targets without SSE2 or NEON
+//! and the reference for the SIMD impls' semantics) and [`X2`] (two registers issued back to back).
 
-use super::{Real, Simd};
+use super::Simd;
 
-/// One lane: the portable fallback (and the reference for the SIMD impls' semantics).
+/// One lane: the portable fallback (and the reference for the SIMD impls' semantics). Built
+/// where it runs: in tests, and on targets without a baseline SIMD register (x86-64 and
+/// aarch64 have SSE2 and NEON, [`super::PortableD`]).
+#[cfg(any(test, not(any(target_arch = "x86_64", target_arch = "aarch64"))))]
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Scalar<E>(std::marker::PhantomData<E>);
 
-#[cfg(target_arch = "aarch64")]
+#[cfg(all(test, target_arch = "aarch64"))]
 const SCALAR_FMA: bool = true;
+#[cfg(any(test, not(any(target_arch = "x86_64", target_arch = "aarch64"))))]
 #[cfg(not(target_arch = "aarch64"))]
 const SCALAR_FMA: bool = false;
 
-impl<E: Real> Simd for Scalar<E> {
+#[cfg(any(test, not(any(target_arch = "x86_64", target_arch = "aarch64"))))]
+impl<E: super::Real> Simd for Scalar<E> {
     type E = E;
     type R = E;
     type K = bool;

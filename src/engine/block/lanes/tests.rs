@@ -9,6 +9,7 @@ macro_rules! assert_f64_isas {
         let mut errs = vec![
             ("scalar", $err::<Scalar<f64>>()),
             ("x2", $err::<X2<Scalar<f64>>>()),
+            ("portable", $err::<PortableD>()),
         ];
         #[cfg(target_arch = "x86_64")]
         {
@@ -215,6 +216,8 @@ fn saturated_lanes_are_exact<S: Simd>() {
 fn tanh_shortcut_at_the_clamp_changes_no_bit() {
     saturated_lanes_are_exact::<X2<Scalar<f64>>>();
     saturated_lanes_are_exact::<X2<Scalar<f32>>>();
+    saturated_lanes_are_exact::<PortableD>();
+    saturated_lanes_are_exact::<PortableS>();
     #[cfg(target_arch = "x86_64")]
     {
         if super::super::isa::Isa::Avx512.testable("tanh_shortcut_at_the_clamp") {
@@ -243,5 +246,139 @@ fn max_min_are_the_x86_forms() {
             .max(Vx::load(&b, 0))
             .store(&mut o, 0);
         assert_eq!(o, [3.0, 3.0, 3.0, 3.0, 5.0, 3.0, 3.0, 3.0]);
+    }
+}
+
+/// Inputs for the element-wise comparison: rounding ties both ways, values at and past
+/// `2^(p-1)` and `2^p` (where rounding must leave them), signed zeros, tiny and huge values.
+fn edge_inputs() -> Vec<f64> {
+    let mut v = vec![
+        0.0,
+        -0.0,
+        0.5,
+        -0.5,
+        1.5,
+        -1.5,
+        2.5,
+        -2.5,
+        0.49999999999999994,
+        1e-300,
+        -3.7,
+        7.25,
+        1e300,
+        -1e300,
+    ];
+    for p in [23, 24, 51, 52, 53] {
+        let t = 2f64.powi(p);
+        v.extend([
+            t,
+            -t,
+            t + 0.5,
+            -(t + 0.5),
+            t - 0.5,
+            t + 1.0,
+            t - 1.0,
+            t + 2.0,
+        ]);
+    }
+    v.extend((0..64).map(|k| (k as f64 - 31.5) * 0.37));
+    v
+}
+
+/// Every element-wise operation of `S` against [`Scalar`] on [`edge_inputs`], lane by lane,
+/// bit for bit (`mad` to a rounding where one side fuses and the other does not).
+fn elementwise_matches_scalar<S: Simd>() {
+    type One<E> = Scalar<E>;
+    let xs = edge_inputs();
+    let e = |x: f64| S::E::from_f64(x);
+    let bits = |x: S::E| x.to_f64().to_bits();
+    let w = S::W;
+    let mut buf_a = [S::E::ZERO; 16];
+    let mut buf_b = [S::E::ZERO; 16];
+    let mut out = [S::E::ZERO; 16];
+    for chunk in 0..xs.len() {
+        for k in 0..16 {
+            buf_a[k] = e(xs[(chunk + k) % xs.len()]);
+            buf_b[k] = e(xs[(chunk * 7 + 3 * k + 1) % xs.len()]);
+        }
+        for u in 0..16 / w {
+            let a = S::load(&buf_a, u);
+            let b = S::load(&buf_b, u);
+            let ops: [(&str, S::R, fn(S::E, S::E) -> S::E); 9] = [
+                ("add", S::add(a, b), One::<S::E>::add),
+                ("sub", S::sub(a, b), One::<S::E>::sub),
+                ("mul", S::mul(a, b), One::<S::E>::mul),
+                ("div", S::div(a, b), One::<S::E>::div),
+                ("max", S::max(a, b), One::<S::E>::max),
+                ("min", S::min(a, b), One::<S::E>::min),
+                ("copysign", S::copysign(a, b), One::<S::E>::copysign),
+                ("round", S::round(a), |a, _| One::<S::E>::round(a)),
+                ("select", S::select(S::le(a, b), a, b), |a, b| {
+                    if a <= b {
+                        a
+                    } else {
+                        b
+                    }
+                }),
+            ];
+            for (name, r, f) in ops {
+                S::store(&mut out, u, r);
+                for k in u * w..(u + 1) * w {
+                    let want = f(buf_a[k], buf_b[k]);
+                    let same = bits(out[k]) == bits(want)
+                        || (out[k].to_f64().is_nan() && want.to_f64().is_nan());
+                    assert!(
+                        same,
+                        "{name}({:e}, {:e}) = {:e}, scalar {:e}",
+                        buf_a[k].to_f64(),
+                        buf_b[k].to_f64(),
+                        out[k].to_f64(),
+                        want.to_f64()
+                    );
+                }
+            }
+            let gt = S::kbits(S::gt(a, b));
+            for k in 0..w {
+                assert_eq!(
+                    gt >> k & 1 == 1,
+                    buf_a[u * w + k] > buf_b[u * w + k],
+                    "gt lane {k}"
+                );
+            }
+        }
+    }
+    // scale2 over the exponents the exp reduction uses, and masks from memory
+    for k in -60..=60 {
+        let a = S::splat(e(1.37));
+        S::store(&mut out, 0, S::scale2(a, S::splat(e(k as f64))));
+        assert_eq!(
+            out[0].to_f64(),
+            e(1.37).to_f64() * 2f64.powi(k),
+            "scale2 {k}"
+        );
+    }
+    let flags: [u64; 16] = std::array::from_fn(|k| [0, 1, 7, 0, u64::MAX, 0, 0, 2][k % 8]);
+    for u in 0..16 / w {
+        let m = S::kbits(S::kload(&flags, u));
+        for k in 0..w {
+            assert_eq!(m >> k & 1 == 1, flags[u * w + k] != 0, "kload lane {k}");
+        }
+    }
+    assert_eq!(S::kbits(S::ktrue()), (1u64 << w) - 1);
+}
+
+#[test]
+fn portable_registers_match_the_scalar_reference() {
+    elementwise_matches_scalar::<PortableD>();
+    elementwise_matches_scalar::<PortableS>();
+    // the f32 run widens its lanes through the f64 register
+    let src: [f32; 16] = std::array::from_fn(|k| k as f32 * 0.3 - 2.0);
+    for u in 0..16 / PortableD::W {
+        let w = f32::widen::<PortableD, 16>(&src, u);
+        let mut out = [0.0f64; 16];
+        w.store(&mut out, 0);
+        for k in 0..PortableD::W {
+            assert_eq!(out[k], src[u * PortableD::W + k] as f64);
+        }
     }
 }

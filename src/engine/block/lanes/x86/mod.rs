@@ -1,7 +1,8 @@
-//! The AVX-512 and AVX2 registers. Every `unsafe` block below says why it is sound; the
+//! The AVX-512, AVX2 and SSE2 registers. Every `unsafe` block below says why it is sound; the
 //! "(module docs)" in them is the argument of the parent module's docs: these types are
 //! reached only through a kernel trampoline that asserted `Isa::supported` (or, in tests,
-//! after `Isa::testable`), so every intrinsic runs on a CPU that has it.
+//! after `Isa::testable`), so every intrinsic runs on a CPU that has it; SSE2 is in every
+//! x86-64 CPU.
 
 /// The element-wise operations of an impl: `splat`, `add`, `sub`, `mul`, `div`, `mad`, `max`,
 /// `min`, each one intrinsic (element type, register type, then the intrinsics in that
@@ -65,5 +66,13 @@ pub struct Avx2D;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Avx2S;
 
+/// SSE2 (the x86-64 baseline), 2 f64 lanes: the portable path's register.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sse2D;
+/// SSE2, 4 f32 lanes.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sse2S;
+
 mod avx2;
 mod avx512;
+mod sse2;
