@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs Debian's headless-capable Chromium when it is missing, for the report.html browser
-# test (tests/report_browser.rs). Idempotent and quiet: prints one line.
+# test (tests/main/report_browser.rs). Idempotent and quiet: prints one line.
 set -euo pipefail
 
 if command -v chromium >/dev/null 2>&1; then

@@ -12,6 +12,8 @@ use frfsweep::run;
 use frfsweep::sweep::SweepFile;
 use std::time::Duration;
 
+// The helpers of the integration tests (`tests/main`), of which this bench uses a few.
+#[allow(dead_code)]
 #[path = "../tests/common/mod.rs"]
 mod common;
 

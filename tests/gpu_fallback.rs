@@ -3,7 +3,13 @@
 //! The Vulkan backend alone is allowed (`WGPU_BACKEND=vulkan`) and its driver list points
 //! nowhere (`VK_DRIVER_FILES`), so no adapter exists. The variables are set before any wgpu use,
 //! in this binary's only test, so no other thread reads the environment meanwhile.
+//!
+//! A binary of its own, not a module of `tests/main`: `std::env::set_var` changes the whole
+//! process, whose other tests would lose their adapter (or read the environment while it is
+//! written).
 
+// The helpers of `tests/main`, of which this test uses one.
+#[allow(dead_code)]
 mod gpu_support;
 
 use frfsweep::engine::Precision;

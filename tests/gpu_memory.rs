@@ -3,9 +3,16 @@
 //! seconds. Measured with a counting allocator on the CPU mirror, which shares the GPU engine's
 //! host path (`gpu::reduce::Accumulator`) and runs on every machine; the GPU engine itself where
 //! an adapter exists.
+//!
+//! A binary of its own, not a module of `tests/main`: the counting allocator is the process's
+//! `#[global_allocator]`, and the peak it reads would count any test running beside it (its two
+//! tests take turns, [`SERIAL`]).
 
+// The helpers of `tests/main`, of which this binary uses a few.
+#[allow(dead_code)]
 mod common;
 use common::ReplaceOnce;
+#[allow(dead_code)]
 mod gpu_support;
 mod heap_support;
 

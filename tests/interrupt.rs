@@ -3,8 +3,8 @@
 //! the run directory holds only the finished batches and no manifest, and `--resume` then
 //! gives the same bytes as a run that was never interrupted.
 //!
-//! One test in its own binary: the stop flags are process-wide, so no other run may share the
-//! process while it sets them.
+//! One test in its own binary, not a module of `tests/main`: the stop flags are process-wide, so
+//! no other run may share the process while it sets them.
 
 use frfsweep::engine::progress;
 use frfsweep::run::{self, RunOptions};

@@ -3,6 +3,9 @@
 //! not grow with the number of variants (it was every variant's finished Welch accumulator at
 //! once: 474-491 MB for the 1,600 dampers of `sweeps/paper-optimize.toml`). Measured with a
 //! counting allocator, no wall clock.
+//!
+//! A binary of its own, not a module of `tests/main`: the counting allocator is the process's
+//! `#[global_allocator]`, and the peak it reads would count any test running beside it.
 
 mod heap_support;
 

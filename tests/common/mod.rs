@@ -1,5 +1,4 @@
 //! Shared helpers of the integration tests.
-#![allow(dead_code)]
 
 /// The `[vehicle]` to `[tire]` tables of the test car (M 300 kg, m 40 kg, linear spring
 /// 25 kN/m) with the damper table `damper` and the tire table `tire`.

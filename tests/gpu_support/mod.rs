@@ -2,7 +2,6 @@
 //!
 //! Without an adapter a GPU test prints why and passes (skips); with `FRFSWEEP_REQUIRE_GPU=1`
 //! (CI) it fails instead, so a CI machine that lost its driver cannot pass silently.
-#![allow(dead_code)]
 
 use frfsweep::gpu::GpuEngine;
 use std::sync::OnceLock;
@@ -50,11 +49,6 @@ pub fn engine() -> Option<&'static GpuEngine> {
 /// Whether the engine runs on Mesa's llvmpipe (software rasteriser: the loop limit applies).
 pub fn is_llvmpipe(e: &GpuEngine) -> bool {
     e.adapter().name.contains("llvmpipe")
-}
-
-/// Relative difference `|a - b| / |b|`.
-pub fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }
 
 /// Median of a slice (NaN-free), 0 when empty.

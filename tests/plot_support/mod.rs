@@ -1,6 +1,5 @@
-//! Helpers shared by the `plot_*` integration tests: realistic quarter-car
+//! Helpers shared by the `plot_*` modules of `tests/main`: realistic quarter-car
 //! data and PNG / SVG inspection.
-#![allow(dead_code)]
 
 use std::path::Path;
 

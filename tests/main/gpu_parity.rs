@@ -4,15 +4,16 @@
 //! the CPU engine behind a GPU under `--engine auto`); the GPU is held to both where an adapter
 //! exists.
 
-mod common;
-mod gpu_support;
+use crate::common;
+use crate::gpu_support;
 
+use common::rel;
 use frfsweep::engine::CpuEngine;
 use frfsweep::gpu::MirrorF32Engine;
 use frfsweep::model::Response;
 use frfsweep::run::{self, SweepResults};
 use frfsweep::sweep::SweepFile;
-use gpu_support::{median, rel};
+use gpu_support::median;
 
 /// A small version of `sweeps/bench-bilinear-map.toml`: the same car, damper, time step and
 /// fixed 100,000 steps (12.5 s settle + 12.5 s fitted), `amps` amplitudes × `freqs` frequencies.

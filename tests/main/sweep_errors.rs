@@ -1,6 +1,6 @@
 //! Every bad input gets its own clear error naming the field (and line where the file has it).
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use common::linear_sweep;

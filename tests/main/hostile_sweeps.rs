@@ -6,7 +6,7 @@
 //! sample also through the `frfsweep check` binary. Every file must be refused, without a panic
 //! and quickly, by an error that names the field and, where the file has the field, its line.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::sweep::budget::{self, Limits};

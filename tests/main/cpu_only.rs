@@ -1,7 +1,7 @@
 //! The CPU-only build (`cargo test --release --no-default-features`): what a user of a binary
 //! without the `gpu` and `plot` features sees. Every test here is compiled only where its
-//! feature is off, so the default build runs none of them.
-#![cfg_attr(all(feature = "gpu", feature = "plot"), allow(dead_code))]
+//! feature is off (the module only where one is off, `main.rs`), so the default build runs
+//! none of them.
 
 use std::path::Path;
 use std::process::Command;

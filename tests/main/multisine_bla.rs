@@ -2,7 +2,7 @@
 //! lines of a linear car, and the BLA and its distortion level on the nonlinear paper car
 //! against the stepped-sine describing function.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::run::{self, bla, validation};

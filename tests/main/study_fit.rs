@@ -5,7 +5,7 @@
 //! friction off changes the sprung-mass resonance most, switching hysteresis off the
 //! unsprung-mass resonance (the paper's Fig. 14 finding).
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::model::Response;

@@ -1,6 +1,6 @@
 //! Axes: grids, jointly sampled Latin hypercubes, and the index <-> parameter mapping.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::sweep::SweepFile;

@@ -3,7 +3,7 @@
 //! resume, engines that do not mix refused, reused output directories refused, throughput of
 //! the whole run after a resume.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use std::collections::BTreeMap;

@@ -6,7 +6,7 @@ use frfsweep::engine::{CpuEngine, Engine, Job, Precision, VariantResult};
 use frfsweep::observe::Observers;
 use frfsweep::sweep::SweepFile;
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 /// The bilinear quarter car of the benchmark map; `tail` sets excitation, integration, axes.

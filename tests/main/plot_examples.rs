@@ -2,9 +2,9 @@
 //!
 //! Files go to a temporary directory, or to `$FRFSWEEP_PLOT_EXAMPLES` when
 //! set (for looking at them: `FRFSWEEP_PLOT_EXAMPLES=/tmp/plot-examples
-//! cargo test --release --test plot_examples`).
+//! cargo test --release --test main plot_examples::`).
 
-mod plot_support;
+use crate::plot_support;
 
 use std::path::PathBuf;
 

@@ -5,7 +5,7 @@
 //! Above 3 Hz the paper's chirp runs two parts at once (input up to 2A), so a nonlinear model
 //! answers differently there (2-40 %): not compared.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::model::Response;

@@ -2,7 +2,7 @@
 //! writes is `⌈(σ_s / REL)²⌉` of the pilot's worst distortion level, and the pilot is the
 //! written design's own first realizations on the file's car.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::commands::design_excitation;

@@ -1,9 +1,9 @@
 //! The GPU engine's mechanics: batch splitting and 2-D dispatch, truncated dispatches, divergence,
 //! every model option and excitation against the CPU mirror, unsupported input, engine selection.
 
-mod common;
-use common::ReplaceOnce;
-mod gpu_support;
+use crate::common;
+use crate::gpu_support;
+use common::{rel, ReplaceOnce};
 
 use frfsweep::engine::{CpuEngine, Engine, Job, Precision, VariantResult};
 use frfsweep::gpu::pack::{Batch, Schedule};
@@ -13,7 +13,6 @@ use frfsweep::model::Response;
 use frfsweep::run;
 use frfsweep::select::{select, EngineChoice, FallbackEngine};
 use frfsweep::sweep::SweepFile;
-use gpu_support::rel;
 
 /// Jobs of a sweep file (`record` marks recorded variants).
 fn jobs(text: &str, record: &[usize]) -> Vec<Job> {

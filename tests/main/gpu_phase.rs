@@ -1,6 +1,6 @@
 //! The exact integer phase on the device: a 600 s chirp's phase against f64.
 
-mod gpu_support;
+use crate::gpu_support;
 
 use frfsweep::gpu::phase::chirp_start;
 use std::f64::consts::{PI, TAU};

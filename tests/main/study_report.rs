@@ -1,7 +1,7 @@
 //! `frfsweep report` on a run and on a study directory, and the study subcommands' flags as
 //! the binary will parse them (`StudyCommand` flattened into a command enum).
 
-mod common;
+use crate::common;
 
 use clap::Parser;
 use frfsweep::study::cli::{dispatch, StudyCommand};

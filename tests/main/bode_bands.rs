@@ -2,7 +2,7 @@
 //! Welch run's H1 with its random-error band, and `estimate`'s H1 with its band; each SVG must
 //! hold the band's polygon and its legend entry, not only exist.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::run::figures::{DISTORTION_BAND, H1_BAND};

@@ -3,7 +3,7 @@
 //! give the same bits; a malformed file names its file, column and row; a changed table stops a
 //! resume.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::run::{self, RunOptions};

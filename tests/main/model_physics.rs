@@ -1,7 +1,7 @@
 //! The physics of the core model: energy conservation of RK4, static equilibrium, unilateral
 //! tire and the lift-off threshold, steady-state sine gain against the paper's eq. (6).
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use common::{linear_sweep, rel};

@@ -1,6 +1,6 @@
 //! The binary as a user runs it: exit codes, messages, files.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use std::path::Path;
@@ -93,7 +93,7 @@ fn run_writes_a_complete_directory_listed_in_its_manifest() {
         frfsweep::output::npy::read_f64(&out.join("gain_sprung_displacement.npy")).unwrap();
     assert_eq!(shape, vec![2, 3]);
     assert!(gain.iter().all(|g| g.is_finite() && *g > 0.0));
-    // figures only in a build with the `plot` feature (tests/cpu_only.rs: without it)
+    // figures only in a build with the `plot` feature (tests/main/cpu_only.rs: without it)
     assert_eq!(
         out.join("map_gain_tire_force.png").exists(),
         cfg!(feature = "plot")

@@ -2,7 +2,7 @@
 //! ISO 2631-1 W_k weighting against the standard's table, the Pareto front on a hand-checked
 //! set, and the optimisation's frequency-domain weighted RMS against the time-domain filter.
 
-mod common;
+use crate::common;
 
 use frfsweep::analytic::{self, LinearQuarterCar};
 use frfsweep::model::Response;

@@ -1,7 +1,7 @@
 //! Overnight runs that lose nothing: resume after SIGKILL, shards, merge, compare; and the two
 //! map methods on the linear model against the analytic FRF.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::analytic::{self, LinearQuarterCar};

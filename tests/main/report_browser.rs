@@ -11,7 +11,7 @@
 //! Chromium is Debian's `chromium` (or `FRFSWEEP_CHROMIUM`). Without it the test skips and says
 //! why, unless `FRFSWEEP_REQUIRE_BROWSER=1` (set by `.ci/run`, which installs it): then it fails.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::study::report;

@@ -1,7 +1,7 @@
 //! Every plot kind writes a valid PNG and SVG atomically, and bad input is
 //! a clear error naming the file, with nothing written.
 
-mod plot_support;
+use crate::plot_support;
 
 use std::path::Path;
 

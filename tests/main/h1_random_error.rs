@@ -3,7 +3,7 @@
 //! must match the reported `h1_random_error` (Bendat and Piersol's formula with Welch's
 //! equivalent number of averages for 50 % overlapped Hann segments).
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::commands::estimate::{self, EstimateOptions};

@@ -2,7 +2,7 @@
 //! by Welch H1 against the analytic FRF. The paper reports 99 % agreement and 5 % low at the
 //! first resonance; we hold every response within 1 % over 0.5-25 Hz with coherence > 0.99.
 
-mod common;
+use crate::common;
 use common::ReplaceOnce;
 
 use frfsweep::model::Response;

@@ -1,8 +1,6 @@
 //! Text is really rasterised into PNGs from the embedded font (no system
 //! font library involved): titles and axis labels change the pixels.
 
-mod plot_support;
-
 use frfsweep::plot::{Figure, LinePlot, XySeries};
 use plotters::prelude::*;
 
