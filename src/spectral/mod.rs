@@ -3,7 +3,7 @@
 //!
 //! The batch estimators reproduce `scipy.signal.welch`, `scipy.signal.csd`
 //! and `scipy.signal.coherence` (scipy ≥ 1.12 semantics; verified against
-//! scipy 1.17 to 1e-10 relative by `tests/spectral_scipy.rs`), including the
+//! scipy 1.17 to 1e-10 relative by `tests/main/spectral_scipy.rs`), including the
 //! conjugation convention `Pxy = E[conj(X) Y]`: `csd(x, y)` is the spectrum of
 //! `y` relative to `x`, and `H1 = Pxy / Pxx` is the FRF from `x` to `y`.
 //!
