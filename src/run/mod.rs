@@ -1,6 +1,7 @@
 //! Running a sweep file: expand the variants, integrate them in batches, reduce each to its
 //! metrics as it finishes, write the run directory.
 
+mod arrays;
 pub mod bla;
 pub mod calibrate;
 pub mod error_bands;
