@@ -49,7 +49,7 @@ use super::{fmt, since};
 use crate::error::{Error, Result};
 use crate::excitation::Excitation;
 use crate::model::Response;
-use crate::plot::{self, Format, HeatMap, LinePlot, LineStyle, XySeries};
+use crate::plot::{self, Format, LinePlot, LineStyle, XySeries};
 use crate::spectral::WelchOptions;
 use crate::sweep::spec::ExcitationKind;
 use crate::sweep::SweepFile;
@@ -418,21 +418,55 @@ pub struct EusamaReport {
 pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
     let t0 = Instant::now();
     let file = prepare(&o.file, o.run_down, o.amplitude)?;
-    let n = file.len();
-    let pick: Vec<usize> = if n <= o.plot_variants {
-        (0..n).collect()
-    } else if o.plot_variants <= 1 {
-        vec![0]
-    } else {
-        (0..o.plot_variants)
-            .map(|k| k * (n - 1) / (o.plot_variants - 1))
-            .collect()
-    };
+    let pick = plotted_variants(file.len(), o.plot_variants);
     let (results, traces) = evaluate(&file, o.chunk, o.resolution, &pick)?;
     let mut d = StudyDir::create(&o.out, &o.formats)?;
-    let names: Vec<String> = file.axes.iter().map(|a| a.parameter.clone()).collect();
+    write_results_csv(&mut d, &file, &results)?;
+    write_arrays(&mut d, &file, &results)?;
+    d.table(results_table(&file, &results));
+    // Figures: wheel load over plate frequency (the paper's Fig. 6), the tire-force FRFs, EU
+    // over the axes.
+    if !traces.is_empty() {
+        plot_traces(&mut d, &file, &results, &traces)?;
+    }
+    let eu: Vec<f64> = results.iter().map(|r| r.eu_percent).collect();
+    plot_eu_map(&mut d, &file, &eu)?;
+    plot_eu_lines(&mut d, &file, &eu)?;
+    let summary = summary_json(&file, &results, &eu, t0);
+    d.json("eusama.json", &summary)?;
+    let dir = d.finish("eusama", "EUSAMA test (paper Sec. 5, Fig. 6)", summary)?;
+    Ok(EusamaReport {
+        results,
+        seconds: since(t0),
+        out_dir: dir,
+    })
+}
+
+/// The variants whose histories the figures show: all of `n` when at most `k`, else `k`
+/// spread evenly from the first to the last.
+fn plotted_variants(n: usize, k: usize) -> Vec<usize> {
+    if n <= k {
+        (0..n).collect()
+    } else if k <= 1 {
+        vec![0]
+    } else {
+        (0..k).map(|j| j * (n - 1) / (k - 1)).collect()
+    }
+}
+
+/// The rating cell of a result: its rating's name, or `diverged`.
+fn rating_cell(r: &EusamaResult) -> String {
+    if r.diverged {
+        "diverged".into()
+    } else {
+        r.rating().name().into()
+    }
+}
+
+/// `eusama.csv`: every number of every variant, full precision.
+fn write_results_csv(d: &mut StudyDir, file: &SweepFile, results: &[EusamaResult]) -> Result<()> {
     let mut header = vec!["variant".to_string()];
-    header.extend(names.iter().cloned());
+    header.extend(file.axes.iter().map(|a| a.parameter.clone()));
     header.extend(
         [
             "static_load_n",
@@ -458,11 +492,7 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
                 format!("{:?}", r.static_load),
                 format!("{:?}", r.min_load),
                 format!("{:?}", r.eu_percent),
-                if r.diverged {
-                    "diverged".into()
-                } else {
-                    r.rating().name().into()
-                },
+                rating_cell(r),
                 format!("{:?}", r.f_min),
                 format!("{:?}", r.t_min),
                 format!("{:?}", r.max_load),
@@ -474,29 +504,28 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
             c
         })
         .collect();
-    d.text_csv("eusama.csv", &header, &rows)?;
-    let shape = if file.axes.is_empty() {
-        vec![1]
-    } else {
-        file.shape()
-    };
-    d.npy(
-        "eu_percent.npy",
-        &shape,
-        &results.iter().map(|r| r.eu_percent).collect::<Vec<_>>(),
-    )?;
-    d.npy(
-        "eu_frf_percent.npy",
-        &shape,
-        &results.iter().map(|r| r.eu_frf_percent).collect::<Vec<_>>(),
-    )?;
-    d.npy(
-        "f_min_hz.npy",
-        &shape,
-        &results.iter().map(|r| r.f_min).collect::<Vec<_>>(),
-    )?;
+    d.text_csv("eusama.csv", &header, &rows)
+}
+
+/// EU (%), EU from the FRF (%) and the frequency of the minimum (Hz) over the grid.
+fn write_arrays(d: &mut StudyDir, file: &SweepFile, results: &[EusamaResult]) -> Result<()> {
+    let shape = super::grid::shape(file);
+    type Array = (&'static str, fn(&EusamaResult) -> f64);
+    let arrays: [Array; 3] = [
+        ("eu_percent.npy", |r| r.eu_percent),
+        ("eu_frf_percent.npy", |r| r.eu_frf_percent),
+        ("f_min_hz.npy", |r| r.f_min),
+    ];
+    for (name, value) in arrays {
+        d.npy(name, &shape, &results.iter().map(value).collect::<Vec<_>>())?;
+    }
+    Ok(())
+}
+
+/// The manifest's table: the first 200 variants, rounded.
+fn results_table(file: &SweepFile, results: &[EusamaResult]) -> Table {
     let mut hdr: Vec<&str> = vec!["variant"];
-    hdr.extend(names.iter().map(|s| s.as_str()));
+    hdr.extend(file.axes.iter().map(|a| a.parameter.as_str()));
     hdr.extend([
         "W [N]",
         "F_min [N]",
@@ -518,11 +547,7 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
             fmt(r.static_load),
             fmt(r.min_load),
             fmt(r.eu_percent),
-            if r.diverged {
-                "diverged".into()
-            } else {
-                r.rating().name().into()
-            },
+            rating_cell(r),
             fmt(r.f_min),
             fmt(r.frf_peak / 1000.0),
             fmt(r.frf_peak_hz),
@@ -530,186 +555,207 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
         ]);
         t.row(c);
     }
-    d.table(t);
-    // Figures: wheel load over plate frequency (the paper's Fig. 6), the tire-force FRFs, EU
-    // over the axes.
-    // legend entries with names and units (`sprung mass = 250 kg`), as the run's figures
-    let assign = |axes: &[crate::sweep::Axis], i: usize| {
-        axes.iter()
-            .zip(file.parameters(i))
-            .map(|(a, v)| crate::run::names::assignment(&a.parameter, v))
-            .collect::<Vec<_>>()
-            .join(", ")
+    t
+}
+
+/// A legend entry with names and units (`sprung mass = 250 kg`), as the run's figures: the
+/// values of `axes` at variant `i`.
+fn assignment(file: &SweepFile, axes: &[crate::sweep::Axis], i: usize) -> String {
+    axes.iter()
+        .zip(file.parameters(i))
+        .map(|(a, v)| crate::run::names::assignment(&a.parameter, v))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The legend entry of variant `i`: its axis values, `vehicle` without axes.
+fn variant_label(file: &SweepFile, i: usize) -> String {
+    if file.axes.is_empty() {
+        "vehicle".to_string()
+    } else {
+        assignment(file, &file.axes, i)
+    }
+}
+
+/// A line plot with linear axes.
+fn line_plot(
+    title: String,
+    x_label: String,
+    y_label: &str,
+    series: Vec<XySeries>,
+    bands: Vec<plot::YBand>,
+) -> LinePlot {
+    LinePlot {
+        title,
+        x_label,
+        y_label: y_label.into(),
+        series,
+        log_x: false,
+        log_y: false,
+        bands,
+    }
+}
+
+/// The figures of the recorded histories: one variant's wheel load (Fig. 6 in kind), the
+/// smallest relative load per 1 % of the test, and the tire-force FRFs.
+fn plot_traces(
+    d: &mut StudyDir,
+    file: &SweepFile,
+    results: &[EusamaResult],
+    traces: &[Trace],
+) -> Result<()> {
+    // Fig. 6 in kind: one variant's wheel load over the plate frequency.
+    let t = &traces[traces.len() / 2];
+    let w = results[t.variant].static_load;
+    let fmax = t.frequency.iter().copied().fold(0.0, f64::max);
+    let series = vec![
+        XySeries::new(
+            variant_label(file, t.variant),
+            t.frequency.clone(),
+            t.load.clone(),
+        ),
+        XySeries::new("static load", vec![0.0, fmax], vec![w, w]).style(LineStyle::Dashed),
+    ];
+    let title = format!(
+        "EUSAMA test: wheel load, EU = {} %",
+        fmt(results[t.variant].eu_percent)
+    );
+    let p = line_plot(
+        title,
+        "Plate frequency [Hz]".into(),
+        "Wheel load [N]",
+        series,
+        vec![],
+    );
+    d.plot("wheel_load", |out| plot::lines(out, &p))?;
+    // The smallest relative wheel load over 0.25 s windows: its minimum is EU.
+    let series: Vec<XySeries> = traces
+        .iter()
+        .map(|t| relative_load_min(file, results[t.variant].static_load, t))
+        .collect();
+    let p = line_plot(
+        "Smallest wheel load per 1 % of the test, relative to static".into(),
+        "Plate frequency [Hz]".into(),
+        "Wheel load / static load [%]",
+        series,
+        // its minimum is EU: the rating bands read off it
+        rating_bands(),
+    );
+    d.plot("relative_load_min", |out| plot::lines(out, &p))?;
+    let series: Vec<XySeries> = traces
+        .iter()
+        .map(|t| {
+            XySeries::new(
+                variant_label(file, t.variant),
+                t.frf_freqs.clone(),
+                t.frf_gain.clone(),
+            )
+        })
+        .collect();
+    let p = line_plot(
+        "Dynamic tire force per metre of plate motion (Welch H1)".into(),
+        "Frequency [Hz]".into(),
+        "|H_Ft| [N/m]",
+        series,
+        vec![],
+    );
+    d.plot("tire_force_frf", |out| plot::lines(out, &p))
+}
+
+/// The smallest wheel load of a trace per 1 % of its samples, relative to the static load `w`
+/// (N), over the mean plate frequency of each part.
+fn relative_load_min(file: &SweepFile, w: f64, t: &Trace) -> XySeries {
+    let n = (t.load.len() / 100).max(1);
+    let (f, l): (Vec<f64>, Vec<f64>) = t
+        .frequency
+        .chunks(n)
+        .zip(t.load.chunks(n))
+        .filter(|(fc, _)| fc.len() == n)
+        .map(|(fc, lc)| {
+            (
+                fc.iter().sum::<f64>() / fc.len() as f64,
+                100.0 * lc.iter().copied().fold(f64::INFINITY, f64::min).max(0.0) / w,
+            )
+        })
+        .unzip();
+    XySeries::new(variant_label(file, t.variant), f, l)
+}
+
+/// EU over a two-axis grid with increasing axes, with the rating bands outlined.
+fn plot_eu_map(d: &mut StudyDir, file: &SweepFile, eu: &[f64]) -> Result<()> {
+    let Some(axes) = super::grid::map_axes(file) else {
+        return Ok(());
     };
-    let label = |i: usize| {
-        if file.axes.is_empty() {
-            "vehicle".to_string()
-        } else {
-            assign(&file.axes, i)
-        }
+    // the rating bands: below 20 % poor, 20-40 % acceptable (Rating::of)
+    let band = |label: String, below: f64, rgb| plot::Outline {
+        label,
+        cells: eu.iter().map(|&e| e < below).collect(),
+        rgb,
     };
-    if !traces.is_empty() {
-        // Fig. 6 in kind: one variant's wheel load over the plate frequency.
-        let t = &traces[traces.len() / 2];
-        let w = results[t.variant].static_load;
-        let fmax = t.frequency.iter().copied().fold(0.0, f64::max);
-        let series = vec![
-            XySeries::new(label(t.variant), t.frequency.clone(), t.load.clone()),
-            XySeries::new("static load", vec![0.0, fmax], vec![w, w]).style(LineStyle::Dashed),
-        ];
-        d.plot("wheel_load", |out| {
-            plot::lines(
-                out,
-                &LinePlot {
-                    title: format!(
-                        "EUSAMA test: wheel load, EU = {} %",
-                        fmt(results[t.variant].eu_percent)
-                    ),
-                    x_label: "Plate frequency [Hz]".into(),
-                    y_label: "Wheel load [N]".into(),
-                    series,
-                    log_x: false,
-                    log_y: false,
-                    bands: vec![],
-                },
-            )
-        })?;
-        // The smallest relative wheel load over 0.25 s windows: its minimum is EU.
-        let series: Vec<XySeries> = traces
-            .iter()
-            .map(|t| {
-                let w = results[t.variant].static_load;
-                let n = (t.load.len() / 100).max(1);
-                let (f, l): (Vec<f64>, Vec<f64>) = t
-                    .frequency
-                    .chunks(n)
-                    .zip(t.load.chunks(n))
-                    .filter(|(fc, _)| fc.len() == n)
-                    .map(|(fc, lc)| {
-                        (
-                            fc.iter().sum::<f64>() / fc.len() as f64,
-                            100.0 * lc.iter().copied().fold(f64::INFINITY, f64::min).max(0.0) / w,
-                        )
-                    })
-                    .unzip();
-                XySeries::new(label(t.variant), f, l)
-            })
-            .collect();
-        d.plot("relative_load_min", |out| {
-            plot::lines(
-                out,
-                &LinePlot {
-                    title: "Smallest wheel load per 1 % of the test, relative to static".into(),
-                    x_label: "Plate frequency [Hz]".into(),
-                    y_label: "Wheel load / static load [%]".into(),
-                    series,
-                    log_x: false,
-                    log_y: false,
-                    // its minimum is EU: the rating bands read off it
-                    bands: rating_bands(),
-                },
-            )
-        })?;
-        let series: Vec<XySeries> = traces
-            .iter()
-            .map(|t| XySeries::new(label(t.variant), t.frf_freqs.clone(), t.frf_gain.clone()))
-            .collect();
-        d.plot("tire_force_frf", |out| {
-            plot::lines(
-                out,
-                &LinePlot {
-                    title: "Dynamic tire force per metre of plate motion (Welch H1)".into(),
-                    x_label: "Frequency [Hz]".into(),
-                    y_label: "|H_Ft| [N/m]".into(),
-                    series,
-                    log_x: false,
-                    log_y: false,
-                    bands: vec![],
-                },
-            )
-        })?;
+    let outlines = vec![
+        band(
+            format!("EU < {} % (acceptable or poor)", fmt(GOOD_PERCENT)),
+            GOOD_PERCENT,
+            (255, 255, 255),
+        ),
+        band(
+            format!("EU < {} % (poor)", fmt(ACCEPTABLE_PERCENT)),
+            ACCEPTABLE_PERCENT,
+            (230, 25, 25),
+        ),
+    ];
+    let map = super::grid::heatmap(
+        "EUSAMA index [%]".into(),
+        axes,
+        eu.to_vec(),
+        "EU [%]".into(),
+        outlines,
+    );
+    d.plot("eu_map", |out| plot::heatmap(out, &map))
+}
+
+/// EU over the grid's last axis, one line per value of the others (at most 8), with the
+/// rating bands.
+fn plot_eu_lines(d: &mut StudyDir, file: &SweepFile, eu: &[f64]) -> Result<()> {
+    if file.axes.is_empty() || !file.is_grid() {
+        return Ok(());
     }
-    let eu: Vec<f64> = results.iter().map(|r| r.eu_percent).collect();
-    let increasing = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
-    if file.is_grid() && file.axes.len() == 2 && file.axes.iter().all(|a| increasing(&a.values)) {
-        let (a0, a1) = (&file.axes[0], &file.axes[1]);
-        // Variant index i0 * n1 + i1 is the heat map's row-major z[iy * nx + ix].
-        let zt = eu.clone();
-        let shown = |p: &str, v: &[f64]| {
-            let s = crate::run::names::quantity(p).scale;
-            v.iter().map(|x| x * s).collect::<Vec<f64>>()
-        };
-        // the rating bands: below 20 % poor, 20-40 % acceptable (Rating::of)
-        let band = |label: String, below: f64, rgb| plot::Outline {
-            label,
-            cells: eu.iter().map(|&e| e < below).collect(),
-            rgb,
-        };
-        let outlines = vec![
-            band(
-                format!("EU < {} % (acceptable or poor)", fmt(GOOD_PERCENT)),
-                GOOD_PERCENT,
-                (255, 255, 255),
-            ),
-            band(
-                format!("EU < {} % (poor)", fmt(ACCEPTABLE_PERCENT)),
-                ACCEPTABLE_PERCENT,
-                (230, 25, 25),
-            ),
-        ];
-        d.plot("eu_map", |out| {
-            plot::heatmap(
-                out,
-                &HeatMap {
-                    title: "EUSAMA index [%]".into(),
-                    x: shown(&a1.parameter, &a1.values),
-                    y: shown(&a0.parameter, &a0.values),
-                    z: zt,
-                    x_label: crate::run::names::axis_label(&a1.parameter),
-                    y_label: crate::run::names::axis_label(&a0.parameter),
-                    z_label: "EU [%]".into(),
-                    log_x: false,
-                    log_y: false,
-                    log_z: false,
-                    outlines,
-                },
-            )
-        })?;
-    }
-    if !file.axes.is_empty() && file.is_grid() {
-        let a0 = &file.axes[file.axes.len() - 1];
-        let groups = file.len() / a0.values.len();
-        let series: Vec<XySeries> = (0..groups.min(8))
-            .map(|g| {
-                let idx: Vec<usize> = (0..a0.values.len())
-                    .map(|k| g * a0.values.len() + k)
-                    .collect();
-                let lab = if groups > 1 {
-                    // every axis but the last, which is the x axis
-                    assign(&file.axes[..file.axes.len() - 1], idx[0])
-                } else {
-                    "EU".into()
-                };
-                let scale = crate::run::names::quantity(&a0.parameter).scale;
-                let x = a0.values.iter().map(|v| v * scale).collect();
-                XySeries::new(lab, x, idx.iter().map(|&i| eu[i]).collect())
-            })
-            .collect();
-        d.plot("eu", |out| {
-            plot::lines(
-                out,
-                &LinePlot {
-                    title: "EUSAMA index with the rating bands".into(),
-                    x_label: crate::run::names::axis_label(&a0.parameter),
-                    y_label: "EU [%]".into(),
-                    series,
-                    log_x: false,
-                    log_y: false,
-                    bands: rating_bands(),
-                },
-            )
-        })?;
-    }
+    let a0 = &file.axes[file.axes.len() - 1];
+    let groups = file.len() / a0.values.len();
+    let series: Vec<XySeries> = (0..groups.min(8))
+        .map(|g| {
+            let idx: Vec<usize> = (0..a0.values.len())
+                .map(|k| g * a0.values.len() + k)
+                .collect();
+            let lab = if groups > 1 {
+                // every axis but the last, which is the x axis
+                assignment(file, &file.axes[..file.axes.len() - 1], idx[0])
+            } else {
+                "EU".into()
+            };
+            let scale = crate::run::names::quantity(&a0.parameter).scale;
+            let x = a0.values.iter().map(|v| v * scale).collect();
+            XySeries::new(lab, x, idx.iter().map(|&i| eu[i]).collect())
+        })
+        .collect();
+    let p = line_plot(
+        "EUSAMA index with the rating bands".into(),
+        crate::run::names::axis_label(&a0.parameter),
+        "EU [%]",
+        series,
+        rating_bands(),
+    );
+    d.plot("eu", |out| plot::lines(out, &p))
+}
+
+/// `eusama.json` and the manifest's summary: the rating counts, the EU range and the first
+/// 50 results.
+fn summary_json(
+    file: &SweepFile,
+    results: &[EusamaResult],
+    eu: &[f64],
+    t0: Instant,
+) -> serde_json::Value {
     let good = results
         .iter()
         .filter(|r| r.rating() == Rating::Good)
@@ -718,7 +764,7 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
         .iter()
         .filter(|r| r.rating() == Rating::Acceptable)
         .count();
-    let summary = json!({
+    json!({
         "variants": results.len(),
         "definition": "EU = min wheel load / static wheel load (W = (M + m) g); EU from FRF = (W - A max|H_Ft|) / W",
         "bands": {"good": ">= 40 %", "acceptable": "20-40 %", "poor": "< 20 %"},
@@ -733,12 +779,5 @@ pub fn run(o: &EusamaOptions) -> Result<EusamaReport> {
             "eu_frf_percent": r.eu_frf_percent,
         })).collect::<Vec<_>>(),
         "seconds": since(t0),
-    });
-    d.json("eusama.json", &summary)?;
-    let dir = d.finish("eusama", "EUSAMA test (paper Sec. 5, Fig. 6)", summary)?;
-    Ok(EusamaReport {
-        results,
-        seconds: since(t0),
-        out_dir: dir,
     })
 }

@@ -22,8 +22,10 @@ pub mod eusama;
 pub mod fit_bilinear;
 pub mod fit_linear;
 pub mod frf;
+pub mod grid;
 pub mod iso2631;
 pub mod optimize;
+mod optimize_output;
 pub mod output;
 pub mod report;
 
