@@ -28,15 +28,13 @@
 
 use super::eusama;
 use super::iso2631;
-use super::output::{StudyDir, Table};
 use super::{fmt, since};
 use crate::error::{Error, Result};
 use crate::excitation::Excitation;
 use crate::model::Response;
-use crate::plot::{self, Format, HeatMap, ScatterPlot};
+use crate::plot::Format;
 use crate::sweep::spec::ExcitationKind;
 use crate::sweep::SweepFile;
-use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -363,6 +361,58 @@ fn eusama_file(o: &OptimizeOptions) -> Result<SweepFile> {
 /// Runs every condition (and the EUSAMA test) and writes the directory.
 pub fn run(o: &OptimizeOptions) -> Result<OptimizeReport> {
     let t0 = Instant::now();
+    check_options(o)?;
+    let conds = conditions(o)?;
+    let n = o.file.len();
+    let mut steps = 0u64;
+    let eu: Vec<f64> = if o.eusama {
+        let f = eusama_file(o)?;
+        let (r, _) = eusama::evaluate(&f, o.chunk, 0.25, &[])?;
+        steps += (f.plan(0)?.steps) * n as u64;
+        r.iter().map(|x| x.eu_percent).collect()
+    } else {
+        vec![f64::NAN; n]
+    };
+    let mut metrics = Vec::new();
+    for c in &conds {
+        metrics.push(condition_metrics(o, c, &eu, &mut steps)?);
+    }
+    let feasible: Vec<Vec<bool>> = metrics
+        .iter()
+        .map(|ms| ms.iter().map(|m| is_feasible(o, m)).collect())
+        .collect();
+    let obj = |m: &Metrics| objectives(o, m);
+    let fronts: Vec<Vec<usize>> = metrics
+        .iter()
+        .zip(&feasible)
+        .map(|(ms, fe)| pareto_front(&ms.iter().map(obj).collect::<Vec<_>>(), fe))
+        .collect();
+    let combined_points = combined(&metrics, &obj);
+    let combined_feasible: Vec<bool> = (0..n).map(|i| feasible.iter().all(|f| f[i])).collect();
+    let combined_front = if conds.len() > 1 {
+        pareto_front(&combined_points, &combined_feasible)
+    } else {
+        fronts[0].clone()
+    };
+    let report = OptimizeReport {
+        conditions: conds,
+        metrics,
+        feasible,
+        fronts,
+        combined_front,
+        variants: n,
+        variant_steps: steps,
+        seconds: since(t0),
+    };
+    super::optimize_output::write(o, &report, &combined_points, &obj)?;
+    Ok(OptimizeReport {
+        seconds: since(t0),
+        ..report
+    })
+}
+
+/// Rejects limits and options that make no sense before anything runs.
+fn check_options(o: &OptimizeOptions) -> Result<()> {
     if let Some(d) = o.max_deflection {
         if d.is_nan() || d <= 0.0 {
             return Err(Error::Other(format!(
@@ -388,147 +438,119 @@ pub fn run(o: &OptimizeOptions) -> Result<OptimizeReport> {
             o.resolution
         )));
     }
-    let conds = conditions(o)?;
-    let n = o.file.len();
-    let mut steps = 0u64;
-    let eu: Vec<f64> = if o.eusama {
-        let f = eusama_file(o)?;
-        let (r, _) = eusama::evaluate(&f, o.chunk, 0.25, &[])?;
-        steps += (f.plan(0)?.steps) * n as u64;
-        r.iter().map(|x| x.eu_percent).collect()
-    } else {
-        vec![f64::NAN; n]
+    Ok(())
+}
+
+/// Whether a variant converged and keeps within the deflection and bump-stop limits.
+fn is_feasible(o: &OptimizeOptions, m: &Metrics) -> bool {
+    !m.diverged
+        && o.max_deflection.is_none_or(|d| m.deflection_peak <= d)
+        && o.max_bump_stop.is_none_or(|b| m.bump_stop_fraction <= b)
+}
+
+/// The two objectives of a variant, smaller better: comfort (a_w or a_rms, m/s²) and road
+/// holding (RMS tire load ratio, 1, or -EU, %).
+fn objectives(o: &OptimizeOptions, m: &Metrics) -> (f64, f64) {
+    (
+        if o.weighting { m.a_w } else { m.a_rms },
+        match o.road_holding {
+            RoadHolding::Rms => m.tire_load_ratio,
+            RoadHolding::Eusama => -m.eu_percent,
+        },
+    )
+}
+
+/// Where the sprung acceleration, tire force and suspension deflection are among a plan's
+/// reported responses.
+fn metric_responses(plan: &crate::sweep::Plan) -> (usize, usize, usize) {
+    let k = |r: Response| {
+        plan.responses
+            .iter()
+            .position(|&x| x == r)
+            .expect("reported")
     };
-    let mut metrics = Vec::new();
-    for c in &conds {
-        let f = condition_file(o, c)?;
-        if o.weighting {
-            let fs = 1.0 / (f.plan(0)?.dt * f.plan(0)?.decimation as f64);
-            if iso2631::WkFilter::new(fs).is_none() {
-                return Err(f.source.invalid(
-                    "integration.output_rate",
-                    format!("{fs} Hz: the W_k weighting needs an output rate above 200 Hz (or pass --no-weighting)"),
-                ));
-            }
+    (
+        k(Response::SprungAcceleration),
+        k(Response::TireForce),
+        k(Response::SuspensionDeflection),
+    )
+}
+
+/// The metrics of every variant under condition `c`; adds the steps integrated to `steps`.
+fn condition_metrics(
+    o: &OptimizeOptions,
+    c: &Condition,
+    eu: &[f64],
+    steps: &mut u64,
+) -> Result<Vec<Metrics>> {
+    let f = condition_file(o, c)?;
+    if o.weighting {
+        let fs = 1.0 / (f.plan(0)?.dt * f.plan(0)?.decimation as f64);
+        if iso2631::WkFilter::new(fs).is_none() {
+            return Err(f.source.invalid(
+                "integration.output_rate",
+                format!("{fs} Hz: the W_k weighting needs an output rate above 200 Hz (or pass --no-weighting)"),
+            ));
         }
-        crate::run::progress::stage(&format!("roads: {}", c.label));
-        let plan0 = f.plan(0)?;
-        let psd = if o.weighting {
-            Some(road_psd(&plan0)?)
-        } else {
-            None
-        };
-        let k = |r: Response| {
-            plan0
-                .responses
-                .iter()
-                .position(|&x| x == r)
-                .expect("reported")
-        };
-        let (ka, kf, kd) = (
-            k(Response::SprungAcceleration),
-            k(Response::TireForce),
-            k(Response::SuspensionDeflection),
-        );
-        // One batch of variants at a time, each reduced to its metrics before the next batch:
-        // neither the finished Welch accumulators nor the spectra of every variant are kept.
-        let mut m = Vec::with_capacity(n);
-        crate::run::simulate_batches(&f, road_batch(o.batch), |lo, results| {
-            for (j, v) in results.iter().enumerate() {
-                let i = lo + j;
-                let p = f.plan(i)?;
-                steps += v.steps;
-                let w = p.car.system()?.equilibrium.wheel_load;
-                // A variant whose road differs from variant 0's (an axis on the road) gets its
-                // own PSD.
-                let own;
-                let road = match (&psd, &plan0.excitation, &p.excitation) {
-                    (Some(ps), Excitation::Sampled(a), Excitation::Sampled(b))
-                        if std::sync::Arc::ptr_eq(a, b) =>
-                    {
-                        Some(ps)
-                    }
-                    (Some(ps), a, b) if a == b => Some(ps),
-                    (Some(_), _, _) => {
-                        own = road_psd(&p)?;
-                        Some(&own)
-                    }
-                    (None, _, _) => None,
-                };
-                let a_w = match (road, &v.spectra) {
-                    (Some(ps), Some(s)) => {
-                        let (fr, g) = response_psd(s, ka, ps);
-                        iso2631::weighted_rms_from_psd(&fr, &g, iso2631::wk_gain)
-                    }
-                    _ => f64::NAN,
-                };
-                let measured = p.duration() - p.measure_start;
-                let diverged = !v.diverged_at.is_nan();
-                m.push(Metrics {
-                    a_rms: v.rms[ka],
-                    a_w,
-                    tire_load_ratio: v.rms[kf] / w,
-                    eu_percent: eu[i],
-                    deflection_peak: v.peak[kd],
-                    deflection_rms: v.rms[kd],
-                    bump_stop_fraction: v.bump_stop_fraction,
-                    bump_stop_time: v.bump_stop_fraction * measured,
-                    lift_off_fraction: v.lift_off_fraction,
-                    diverged,
-                });
-            }
-            Ok(())
-        })?;
-        metrics.push(m);
     }
-    let feasible: Vec<Vec<bool>> = metrics
-        .iter()
-        .map(|ms| {
-            ms.iter()
-                .map(|m| {
-                    !m.diverged
-                        && o.max_deflection.is_none_or(|d| m.deflection_peak <= d)
-                        && o.max_bump_stop.is_none_or(|b| m.bump_stop_fraction <= b)
-                })
-                .collect()
-        })
-        .collect();
-    let obj = |m: &Metrics| -> (f64, f64) {
-        (
-            if o.weighting { m.a_w } else { m.a_rms },
-            match o.road_holding {
-                RoadHolding::Rms => m.tire_load_ratio,
-                RoadHolding::Eusama => -m.eu_percent,
-            },
-        )
-    };
-    let fronts: Vec<Vec<usize>> = metrics
-        .iter()
-        .zip(&feasible)
-        .map(|(ms, fe)| pareto_front(&ms.iter().map(obj).collect::<Vec<_>>(), fe))
-        .collect();
-    let combined_points = combined(&metrics, &obj);
-    let combined_feasible: Vec<bool> = (0..n).map(|i| feasible.iter().all(|f| f[i])).collect();
-    let combined_front = if conds.len() > 1 {
-        pareto_front(&combined_points, &combined_feasible)
+    crate::run::progress::stage(&format!("roads: {}", c.label));
+    let plan0 = f.plan(0)?;
+    let psd = if o.weighting {
+        Some(road_psd(&plan0)?)
     } else {
-        fronts[0].clone()
+        None
     };
-    let report = OptimizeReport {
-        conditions: conds,
-        metrics,
-        feasible,
-        fronts,
-        combined_front,
-        variants: n,
-        variant_steps: steps,
-        seconds: since(t0),
-    };
-    write(o, &report, &combined_points, &obj)?;
-    Ok(OptimizeReport {
-        seconds: since(t0),
-        ..report
-    })
+    let (ka, kf, kd) = metric_responses(&plan0);
+    // One batch of variants at a time, each reduced to its metrics before the next batch:
+    // neither the finished Welch accumulators nor the spectra of every variant are kept.
+    let mut m = Vec::with_capacity(o.file.len());
+    crate::run::simulate_batches(&f, road_batch(o.batch), |lo, results| {
+        for (j, v) in results.iter().enumerate() {
+            let i = lo + j;
+            let p = f.plan(i)?;
+            *steps += v.steps;
+            let w = p.car.system()?.equilibrium.wheel_load;
+            // A variant whose road differs from variant 0's (an axis on the road) gets its
+            // own PSD.
+            let own;
+            let road = match (&psd, &plan0.excitation, &p.excitation) {
+                (Some(ps), Excitation::Sampled(a), Excitation::Sampled(b))
+                    if std::sync::Arc::ptr_eq(a, b) =>
+                {
+                    Some(ps)
+                }
+                (Some(ps), a, b) if a == b => Some(ps),
+                (Some(_), _, _) => {
+                    own = road_psd(&p)?;
+                    Some(&own)
+                }
+                (None, _, _) => None,
+            };
+            let a_w = match (road, &v.spectra) {
+                (Some(ps), Some(s)) => {
+                    let (fr, g) = response_psd(s, ka, ps);
+                    iso2631::weighted_rms_from_psd(&fr, &g, iso2631::wk_gain)
+                }
+                _ => f64::NAN,
+            };
+            let measured = p.duration() - p.measure_start;
+            let diverged = !v.diverged_at.is_nan();
+            m.push(Metrics {
+                a_rms: v.rms[ka],
+                a_w,
+                tire_load_ratio: v.rms[kf] / w,
+                eu_percent: eu[i],
+                deflection_peak: v.peak[kd],
+                deflection_rms: v.rms[kd],
+                bump_stop_fraction: v.bump_stop_fraction,
+                bump_stop_time: v.bump_stop_fraction * measured,
+                lift_off_fraction: v.lift_off_fraction,
+                diverged,
+            });
+        }
+        Ok(())
+    })?;
+    Ok(m)
 }
 
 /// Mean over conditions of each objective divided by its median over the variants.
@@ -553,348 +575,4 @@ fn combined(metrics: &[Vec<Metrics>], obj: &dyn Fn(&Metrics) -> (f64, f64)) -> V
         }
     }
     out
-}
-
-fn write(
-    o: &OptimizeOptions,
-    r: &OptimizeReport,
-    combined_points: &[(f64, f64)],
-    obj: &dyn Fn(&Metrics) -> (f64, f64),
-) -> Result<()> {
-    let mut d = StudyDir::create(&o.out, &o.formats)?;
-    let f = &o.file;
-    let pnames: Vec<String> = f.axes.iter().map(|a| a.parameter.clone()).collect();
-    let mut header = vec!["condition".to_string(), "variant".to_string()];
-    header.extend(pnames.iter().cloned());
-    let metric_names = [
-        "a_rms_m_s2",
-        "a_w_m_s2",
-        "tire_load_ratio",
-        "eu_percent",
-        "deflection_peak_m",
-        "deflection_rms_m",
-        "bump_stop_fraction",
-        "bump_stop_time_s",
-        "lift_off_fraction",
-        "diverged",
-        "feasible",
-        "pareto",
-    ];
-    header.extend(metric_names.iter().map(|s| s.to_string()));
-    let values = |m: &Metrics| -> [f64; 10] {
-        [
-            m.a_rms,
-            m.a_w,
-            m.tire_load_ratio,
-            m.eu_percent,
-            m.deflection_peak,
-            m.deflection_rms,
-            m.bump_stop_fraction,
-            m.bump_stop_time,
-            m.lift_off_fraction,
-            if m.diverged { 1.0 } else { 0.0 },
-        ]
-    };
-    let mut rows = Vec::new();
-    for (c, ms) in r.metrics.iter().enumerate() {
-        for (i, m) in ms.iter().enumerate() {
-            let mut row = vec![c as f64, i as f64];
-            row.extend(f.parameters(i));
-            row.extend(values(m));
-            row.push(if r.feasible[c][i] { 1.0 } else { 0.0 });
-            row.push(if r.fronts[c].contains(&i) { 1.0 } else { 0.0 });
-            rows.push(row);
-        }
-    }
-    d.csv("metrics.csv", &header, rows)?;
-    let mut shape = vec![r.conditions.len()];
-    shape.extend(if f.axes.is_empty() {
-        vec![1]
-    } else {
-        f.shape()
-    });
-    for (q, name) in metric_names.iter().take(10).enumerate() {
-        let data: Vec<f64> = r
-            .metrics
-            .iter()
-            .flat_map(|ms| ms.iter().map(move |m| values(m)[q]))
-            .collect();
-        d.npy(&format!("{name}.npy"), &shape, &data)?;
-    }
-    for a in &f.axes {
-        d.npy(
-            &format!("axis_{}.npy", a.parameter.replace('.', "_")),
-            &[a.values.len()],
-            &a.values,
-        )?;
-    }
-    let comfort_name = if o.weighting {
-        "a_w [m/s^2] (ISO 2631-1 Wk)"
-    } else {
-        "a_rms [m/s^2]"
-    };
-    let holding_name = match o.road_holding {
-        RoadHolding::Rms => "RMS dynamic tire load / static load [1]",
-        RoadHolding::Eusama => "-EU [%]",
-    };
-    // Pareto table (CSV) and figures.
-    let mut ph = vec!["front".to_string(), "variant".to_string()];
-    ph.extend(pnames.iter().cloned());
-    ph.extend(["comfort", "road_holding"].map(String::from));
-    let mut prows = Vec::new();
-    for (c, front) in r.fronts.iter().enumerate() {
-        for &i in front {
-            let (x, y) = obj(&r.metrics[c][i]);
-            let mut row = vec![c as f64, i as f64];
-            row.extend(f.parameters(i));
-            row.extend([x, y]);
-            prows.push(row);
-        }
-    }
-    if r.conditions.len() > 1 {
-        for &i in &r.combined_front {
-            let (x, y) = combined_points[i];
-            let mut row = vec![-1.0, i as f64];
-            row.extend(f.parameters(i));
-            row.extend([x, y]);
-            prows.push(row);
-        }
-    }
-    d.csv("pareto.csv", &ph, prows)?;
-    let mut ct = Table::new(
-        "Conditions, Pareto fronts and extreme variants",
-        &[
-            "condition",
-            "variants",
-            "feasible",
-            "front size",
-            "best comfort: variant",
-            comfort_name,
-            "best road holding: variant",
-            holding_name,
-        ],
-    );
-    for (c, cond) in r.conditions.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = r.metrics[c].iter().map(obj).collect();
-        let front = &r.fronts[c];
-        let (bc, bh) = match (front.first(), front.last()) {
-            (Some(&a), Some(&b)) => (a, b),
-            _ => (usize::MAX, usize::MAX),
-        };
-        let get = |i: usize, q: usize| {
-            if i == usize::MAX {
-                "-".to_string()
-            } else if q == 0 {
-                fmt(pts[i].0)
-            } else {
-                fmt(pts[i].1)
-            }
-        };
-        ct.row(vec![
-            cond.label.clone(),
-            r.variants.to_string(),
-            r.feasible[c].iter().filter(|&&x| x).count().to_string(),
-            front.len().to_string(),
-            describe(f, bc),
-            get(bc, 0),
-            describe(f, bh),
-            get(bh, 1),
-        ]);
-    }
-    d.table(ct);
-    let front_show = if r.conditions.len() > 1 {
-        &r.combined_front
-    } else {
-        &r.fronts[0]
-    };
-    let mut hdr: Vec<&str> = vec!["variant"];
-    hdr.extend(pnames.iter().map(|s| s.as_str()));
-    hdr.extend([
-        "a_rms [m/s^2]",
-        "a_w [m/s^2]",
-        "dF_rms / W",
-        "EU [%]",
-        "peak deflection [mm]",
-        "bump stop [s]",
-    ]);
-    let mut ft = Table::new(
-        format!(
-            "Pareto front ({}; metrics of {})",
-            if r.conditions.len() > 1 {
-                "combined over conditions"
-            } else {
-                "the condition"
-            },
-            r.conditions[0].label
-        ),
-        &hdr,
-    );
-    let step = (front_show.len() / 40).max(1);
-    for &i in front_show.iter().step_by(step) {
-        let m = &r.metrics[0][i];
-        let mut row = vec![i.to_string()];
-        row.extend(f.parameters(i).iter().map(|&v| fmt(v)));
-        row.extend([
-            fmt(m.a_rms),
-            fmt(m.a_w),
-            fmt(m.tire_load_ratio),
-            fmt(m.eu_percent),
-            fmt(1000.0 * m.deflection_peak),
-            fmt(m.bump_stop_time),
-        ]);
-        ft.row(row);
-    }
-    d.table(ft);
-    for (c, cond) in r.conditions.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = r.metrics[c].iter().map(obj).collect();
-        let keep: Vec<usize> = (0..pts.len()).filter(|&i| r.feasible[c][i]).collect();
-        let pos = |i: usize| keep.iter().position(|&k| k == i);
-        let highlight: Vec<usize> = r.fronts[c].iter().filter_map(|&i| pos(i)).collect();
-        if keep.is_empty() {
-            continue;
-        }
-        d.plot(&format!("pareto_{c}"), |out| {
-            plot::scatter(
-                out,
-                &ScatterPlot {
-                    title: format!("Comfort against road holding: {}", cond.label),
-                    x_label: format!("Comfort: {comfort_name}"),
-                    y_label: format!("Road holding: {holding_name}"),
-                    x: keep.iter().map(|&i| pts[i].0).collect(),
-                    y: keep.iter().map(|&i| pts[i].1).collect(),
-                    label: format!("{} feasible variants", keep.len()),
-                    highlight,
-                    highlight_label: format!("Pareto front ({})", r.fronts[c].len()),
-                    connect_highlight: true,
-                    log_x: false,
-                    log_y: false,
-                },
-            )
-        })?;
-    }
-    if r.conditions.len() > 1 {
-        let keep: Vec<usize> = (0..r.variants)
-            .filter(|&i| r.feasible.iter().all(|fe| fe[i]))
-            .collect();
-        let highlight: Vec<usize> = r
-            .combined_front
-            .iter()
-            .filter_map(|&i| keep.iter().position(|&k| k == i))
-            .collect();
-        if !keep.is_empty() {
-            d.plot("pareto_combined", |out| {
-                plot::scatter(
-                    out,
-                    &ScatterPlot {
-                        title: "Comfort against road holding, all conditions".into(),
-                        x_label: "Comfort / median (mean over conditions)".into(),
-                        y_label: "Road holding / median (mean over conditions)".into(),
-                        x: keep.iter().map(|&i| combined_points[i].0).collect(),
-                        y: keep.iter().map(|&i| combined_points[i].1).collect(),
-                        label: format!("{} feasible variants", keep.len()),
-                        highlight,
-                        highlight_label: format!("Pareto front ({})", r.combined_front.len()),
-                        connect_highlight: true,
-                        log_x: false,
-                        log_y: false,
-                    },
-                )
-            })?;
-        }
-    }
-    // Maps over a two-axis damper grid (first condition).
-    let inc = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
-    if f.is_grid() && f.axes.len() == 2 && f.axes.iter().all(|a| inc(&a.values)) {
-        let (a0, a1) = (&f.axes[0], &f.axes[1]);
-        type Map<'a> = (&'a str, &'a str, Box<dyn Fn(&Metrics) -> f64 + 'a>);
-        let maps: [Map; 3] = [
-            (
-                "map_comfort",
-                comfort_name,
-                Box::new(|m: &Metrics| obj(m).0),
-            ),
-            (
-                "map_tire_load",
-                "RMS dynamic tire load / static load [1]",
-                Box::new(|m: &Metrics| m.tire_load_ratio),
-            ),
-            (
-                "map_deflection",
-                "Peak suspension deflection [m]",
-                Box::new(|m: &Metrics| m.deflection_peak),
-            ),
-        ];
-        for (stem, label, g) in maps {
-            let z: Vec<f64> = r.metrics[0].iter().map(&g).collect();
-            d.plot(stem, |out| {
-                plot::heatmap(
-                    out,
-                    &HeatMap {
-                        title: format!("{label}: {}", r.conditions[0].label),
-                        x: a1
-                            .values
-                            .iter()
-                            .map(|v| v * crate::run::names::quantity(&a1.parameter).scale)
-                            .collect(),
-                        y: a0
-                            .values
-                            .iter()
-                            .map(|v| v * crate::run::names::quantity(&a0.parameter).scale)
-                            .collect(),
-                        z,
-                        x_label: crate::run::names::axis_label(&a1.parameter),
-                        y_label: crate::run::names::axis_label(&a0.parameter),
-                        z_label: label.to_string(),
-                        log_x: false,
-                        log_y: false,
-                        log_z: false,
-                        outlines: vec![],
-                    },
-                )
-            })?;
-        }
-    }
-    let summary = json!({
-        "variants_per_condition": r.variants,
-        "conditions": r.conditions.iter().map(|c| c.label.clone()).collect::<Vec<_>>(),
-        "comfort": if o.weighting { "a_w: ISO 2631-1 Wk-weighted RMS sprung acceleration from the Welch PSD (m/s^2)" } else { "RMS sprung acceleration (m/s^2)" },
-        "road_holding": match o.road_holding { RoadHolding::Rms => "RMS dynamic tire load / static wheel load", RoadHolding::Eusama => "EUSAMA index (maximised)" },
-        "constraints": {"max_deflection_m": o.max_deflection, "max_bump_stop_fraction": o.max_bump_stop},
-        "front_sizes": r.fronts.iter().map(|f| f.len()).collect::<Vec<_>>(),
-        "combined_front_size": r.combined_front.len(),
-        "feasible": r.feasible.iter().map(|f| f.iter().filter(|&&x| x).count()).collect::<Vec<_>>(),
-        "eusama": o.eusama,
-        "variant_steps": r.variant_steps,
-        "seconds": since_report(r),
-    });
-    d.json("optimize.json", &summary)?;
-    d.finish(
-        "optimize",
-        "Damper optimisation: comfort, road holding, rattle space",
-        summary,
-    )?;
-    Ok(())
-}
-
-fn since_report(r: &OptimizeReport) -> f64 {
-    r.seconds
-}
-
-fn describe(f: &SweepFile, i: usize) -> String {
-    if i == usize::MAX {
-        return "-".into();
-    }
-    let p: Vec<String> = f
-        .axes
-        .iter()
-        .zip(f.parameters(i))
-        .map(|(a, v)| {
-            format!(
-                "{} = {}",
-                a.parameter.rsplit('.').next().unwrap_or(""),
-                fmt(v)
-            )
-        })
-        .collect();
-    format!("{i} ({})", p.join(", "))
 }
