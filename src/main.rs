@@ -352,136 +352,21 @@ fn real_main() -> Result<()> {
             if !quiet {
                 eprintln!("{}", launch.notice);
             }
-            let (engine, batch_size) = (launch.engine, launch.batch_size);
             let opts = RunOptions {
                 out,
                 quiet,
-                batch_size,
+                batch_size: launch.batch_size,
                 resume,
                 shard: shard.unwrap_or((0, 1)),
                 overwrite,
             };
-            install_ctrl_c();
-            let s = run::run_on(engine.as_ref(), &f, &opts)
-                .with_context(|| format!("running {}", f.source.name))?;
-            if let Some(v) = &s.validation {
-                println!(
-                    "linear model vs analytic FRF ({}, {:.2}-{:.2} Hz, {} points):",
-                    v.method,
-                    v.band.0,
-                    v.band.1,
-                    v.agreement.first().map(|a| a.points).unwrap_or(0)
-                );
-                for a in &v.agreement {
-                    // stepped sine has no coherence: say nothing rather than "NaN"
-                    let coherence = if a.min_coherence.is_finite() {
-                        format!(", min coherence {:.5}", a.min_coherence)
-                    } else {
-                        String::new()
-                    };
-                    println!(
-                        "  {:<24} worst gain error {:.3e} at {:.3} Hz, worst phase error {:.2e} rad{coherence}",
-                        a.response, a.worst_gain_error, a.at_frequency, a.worst_phase_error,
-                    );
-                }
-            }
-            if !quiet {
-                eprintln!(
-                    "{} variants ({} diverged), {:.3e} variant-steps in {:.2} s ({:.3e} variant-steps/s); wrote {}",
-                    s.variants,
-                    s.diverged,
-                    s.variant_steps as f64,
-                    s.integrate_seconds,
-                    s.variant_steps as f64 / s.integrate_seconds.max(1e-9),
-                    s.out_dir.display()
-                );
-            }
+            run_sweep(launch.engine.as_ref(), &f, &opts)?;
         }
         Command::Check {
             file,
             batch_size,
             allow_large,
-        } => {
-            use frfsweep::sweep::budget;
-            let t = std::time::Instant::now();
-            let f = load(&file)?;
-            let est = budget::estimate(&f, batch_size, rayon::current_num_threads())?;
-            let limits = budget::Limits::here(allow_large);
-            est.refuse(&f, &limits)?;
-            let p0 = f.plan(0)?;
-            let eq = p0.solved.system.equilibrium;
-            let st = p0.solved.stiffest;
-            println!("{}: ok", f.source.name);
-            println!("  variants        {} (grid {:?})", f.len(), f.shape());
-            for a in &f.axes {
-                println!(
-                    "  axis            {} : {} values, {} .. {}",
-                    a.parameter,
-                    a.values.len(),
-                    a.values[0],
-                    a.values[a.values.len() - 1]
-                );
-            }
-            println!(
-                "  RK4 steps       {} {:.3e} in all, {} .. {} per variant{}",
-                if est.exact { "exactly" } else { "about" },
-                est.steps_total,
-                est.steps_min,
-                est.steps_max,
-                if est.exact {
-                    String::new()
-                } else {
-                    format!(
-                        " ({} plans built and checked: the grid's corners and a random sample)",
-                        est.plans_built
-                    )
-                }
-            );
-            println!(
-                "  time step       {} s; stable below {:.3e} s (|lambda|max {:.1} rad/s)",
-                p0.dt, st.dt_limit, st.lambda
-            );
-            println!(
-                "  static          spring compression {:.4} m, tire deflection {:.4} m, wheel load {:.1} N{}",
-                eq.spring_compression,
-                eq.tire_deflection,
-                eq.wheel_load,
-                if eq.on_bump_stop { " (ON THE BUMP STOP at rest)" } else { "" }
-            );
-            if let Some(b) = p0.car.spring.bump_stop {
-                println!(
-                    "  bump stop       {:.4} m of travel above static",
-                    b.gap - eq.spring_compression
-                );
-            }
-            println!(
-                "  memory          about {} (batches of {} variants: {} integrating, {} assembling){}",
-                budget::bytes(est.memory()),
-                est.batch.min(f.len()),
-                budget::bytes(est.integrate_bytes),
-                budget::bytes(est.assemble_bytes),
-                limits
-                    .memory
-                    .map(|m| format!("; {} available", budget::bytes(m as u128)))
-                    .unwrap_or_default()
-            );
-            // a rate measured here, on the engine `run --engine cpu` uses
-            let engine = frfsweep::select::cpu(f.spec.integration.precision)?;
-            let cal = frfsweep::run::calibrate::calibrate(engine.as_ref(), &f, est.batch)?;
-            println!(
-                "  estimated time: about {} at {:.2e} variant-steps/s, the rate measured here by a calibration run ({} variants, {:.2e} variant-steps on {} in {:.2} s)",
-                budget::duration(est.steps_total / cal.rate()),
-                cal.rate(),
-                cal.variants,
-                cal.steps as f64,
-                cal.engine,
-                cal.seconds
-            );
-            for e in est.exceeded(&f, &limits) {
-                println!("  OVER A LIMIT (--allow-large): {e}");
-            }
-            println!("  checked in      {:.3} s", t.elapsed().as_secs_f64());
-        }
+        } => check(&file, batch_size, allow_large)?,
         Command::Default => print!("{}", frfsweep::sweep::DEFAULT_SWEEP),
         Command::Study(c) => frfsweep::study::cli::dispatch(c)?,
         Command::Devices => print!("{}", frfsweep::select::devices()),
@@ -489,15 +374,7 @@ fn real_main() -> Result<()> {
             shards,
             out,
             overwrite,
-        } => {
-            let s = frfsweep::commands::merge::merge(&shards, &out, overwrite)?;
-            println!(
-                "merged {} shards: {} variants; wrote {}",
-                shards.len(),
-                s.variants,
-                s.out_dir.display()
-            );
-        }
+        } => merge(&shards, &out, overwrite)?,
         Command::Compare {
             a,
             b,
@@ -518,63 +395,21 @@ fn real_main() -> Result<()> {
             fmin,
             fmax,
             points,
-        } => {
-            let f = load(&file)?;
-            let r = frfsweep::commands::analytic::run(
-                &f,
-                &frfsweep::commands::analytic::AnalyticOptions {
-                    out,
-                    f_min: fmin,
-                    f_max: fmax,
-                    points,
-                },
-            )?;
-            println!(
-                "{} model: body {:.3} Hz (zeta {:.3}), wheel hop {:.3} Hz (zeta {:.3}); wrote {}",
-                if r.exact { "linear" } else { "linearised" },
-                r.natural_frequencies_hz[0],
-                r.damping_ratios[0],
-                r.natural_frequencies_hz[1],
-                r.damping_ratios[1],
-                r.out_dir.display()
-            );
-        }
+        } => analytic(
+            &load(&file)?,
+            &frfsweep::commands::analytic::AnalyticOptions {
+                out,
+                f_min: fmin,
+                f_max: fmax,
+                points,
+            },
+        )?,
         Command::DesignExcitation {
             file,
             target,
             band,
             out,
-        } => {
-            if band.len() != 2 {
-                return Err(frfsweep::Error::InvalidOption {
-                    option: "--band".into(),
-                    reason: format!("needs LO,HI in Hz (got {} value(s))", band.len()),
-                }
-                .into());
-            }
-            let d = frfsweep::commands::design_excitation::run(
-                &frfsweep::commands::design_excitation::DesignOptions {
-                    input: file,
-                    target,
-                    band: (band[0], band[1]),
-                    out: out.clone(),
-                },
-            )?;
-            for n in &d.notes {
-                eprintln!("note: {n}");
-            }
-            println!(
-                "multisine at {:.6} Hz: {} transient + {} measured period(s) x {} realization(s) = {:.3} s \
-                 simulated per realization; predicted worst relative FRF error {:.2e}; wrote {}",
-                d.resolution,
-                d.transient_periods,
-                d.periods,
-                d.realizations,
-                d.duration,
-                d.predicted_error,
-                out.display()
-            );
-        }
+        } => design_excitation(file, target, &band, out)?,
         Command::Estimate {
             input,
             input_column,
@@ -605,30 +440,235 @@ fn real_main() -> Result<()> {
                 symmetric,
                 detrend,
             };
-            let mut bar = frfsweep::run::progress::Bar::task("estimate", quiet);
-            let e = frfsweep::commands::estimate::run(
-                &frfsweep::commands::estimate::EstimateOptions {
-                    input,
-                    input_column,
-                    output_columns: output_column,
-                    fs,
-                    welch,
-                    out: out.clone(),
-                    formats,
-                    overwrite,
-                },
-            )?;
-            bar.finish();
-            for n in &e.notes {
-                eprintln!("note: {n}");
-            }
-            println!(
-                "{} frequencies, {} segments; wrote {}",
-                e.frfs[0].freqs.len(),
-                e.frfs[0].n_segments,
-                out.display()
-            );
+            let opts = frfsweep::commands::estimate::EstimateOptions {
+                input,
+                input_column,
+                output_columns: output_column,
+                fs,
+                welch,
+                out,
+                formats,
+                overwrite,
+            };
+            estimate(&opts, quiet)?;
         }
     }
+    Ok(())
+}
+
+/// `frfsweep run`: runs the file on `engine`, prints the analytic comparison and (unless
+/// quiet) the throughput.
+fn run_sweep(
+    engine: &dyn frfsweep::engine::Engine,
+    f: &SweepFile,
+    opts: &RunOptions,
+) -> Result<()> {
+    install_ctrl_c();
+    let s = run::run_on(engine, f, opts).with_context(|| format!("running {}", f.source.name))?;
+    if let Some(v) = &s.validation {
+        print_validation(v);
+    }
+    if !opts.quiet {
+        eprintln!(
+            "{} variants ({} diverged), {:.3e} variant-steps in {:.2} s ({:.3e} variant-steps/s); wrote {}",
+            s.variants,
+            s.diverged,
+            s.variant_steps as f64,
+            s.integrate_seconds,
+            s.variant_steps as f64 / s.integrate_seconds.max(1e-9),
+            s.out_dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// The agreement of a linear run with its analytic FRF, per response.
+fn print_validation(v: &frfsweep::run::validation::Validation) {
+    println!(
+        "linear model vs analytic FRF ({}, {:.2}-{:.2} Hz, {} points):",
+        v.method,
+        v.band.0,
+        v.band.1,
+        v.agreement.first().map(|a| a.points).unwrap_or(0)
+    );
+    for a in &v.agreement {
+        // stepped sine has no coherence: say nothing rather than "NaN"
+        let coherence = if a.min_coherence.is_finite() {
+            format!(", min coherence {:.5}", a.min_coherence)
+        } else {
+            String::new()
+        };
+        println!(
+            "  {:<24} worst gain error {:.3e} at {:.3} Hz, worst phase error {:.2e} rad{coherence}",
+            a.response, a.worst_gain_error, a.at_frequency, a.worst_phase_error,
+        );
+    }
+}
+
+/// `frfsweep check`: validates the file and prints what a run would take.
+fn check(file: &Option<PathBuf>, batch_size: usize, allow_large: bool) -> Result<()> {
+    use frfsweep::sweep::budget;
+    let t = std::time::Instant::now();
+    let f = load(file)?;
+    let est = budget::estimate(&f, batch_size, rayon::current_num_threads())?;
+    let limits = budget::Limits::here(allow_large);
+    est.refuse(&f, &limits)?;
+    let p0 = f.plan(0)?;
+    println!("{}: ok", f.source.name);
+    println!("  variants        {} (grid {:?})", f.len(), f.shape());
+    for a in &f.axes {
+        println!(
+            "  axis            {} : {} values, {} .. {}",
+            a.parameter,
+            a.values.len(),
+            a.values[0],
+            a.values[a.values.len() - 1]
+        );
+    }
+    println!(
+        "  RK4 steps       {} {:.3e} in all, {} .. {} per variant{}",
+        if est.exact { "exactly" } else { "about" },
+        est.steps_total,
+        est.steps_min,
+        est.steps_max,
+        if est.exact {
+            String::new()
+        } else {
+            format!(
+                " ({} plans built and checked: the grid's corners and a random sample)",
+                est.plans_built
+            )
+        }
+    );
+    print_statics(&p0);
+    println!(
+        "  memory          about {} (batches of {} variants: {} integrating, {} assembling){}",
+        budget::bytes(est.memory()),
+        est.batch.min(f.len()),
+        budget::bytes(est.integrate_bytes),
+        budget::bytes(est.assemble_bytes),
+        limits
+            .memory
+            .map(|m| format!("; {} available", budget::bytes(m as u128)))
+            .unwrap_or_default()
+    );
+    // a rate measured here, on the engine `run --engine cpu` uses
+    let engine = frfsweep::select::cpu(f.spec.integration.precision)?;
+    let cal = frfsweep::run::calibrate::calibrate(engine.as_ref(), &f, est.batch)?;
+    println!(
+        "  estimated time: about {} at {:.2e} variant-steps/s, the rate measured here by a calibration run ({} variants, {:.2e} variant-steps on {} in {:.2} s)",
+        budget::duration(est.steps_total / cal.rate()),
+        cal.rate(),
+        cal.variants,
+        cal.steps as f64,
+        cal.engine,
+        cal.seconds
+    );
+    for e in est.exceeded(&f, &limits) {
+        println!("  OVER A LIMIT (--allow-large): {e}");
+    }
+    println!("  checked in      {:.3} s", t.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// The time step and static equilibrium of variant 0, for `check`.
+fn print_statics(p0: &frfsweep::sweep::Plan) {
+    let eq = p0.solved.system.equilibrium;
+    let st = p0.solved.stiffest;
+    println!(
+        "  time step       {} s; stable below {:.3e} s (|lambda|max {:.1} rad/s)",
+        p0.dt, st.dt_limit, st.lambda
+    );
+    println!(
+        "  static          spring compression {:.4} m, tire deflection {:.4} m, wheel load {:.1} N{}",
+        eq.spring_compression,
+        eq.tire_deflection,
+        eq.wheel_load,
+        if eq.on_bump_stop { " (ON THE BUMP STOP at rest)" } else { "" }
+    );
+    if let Some(b) = p0.car.spring.bump_stop {
+        println!(
+            "  bump stop       {:.4} m of travel above static",
+            b.gap - eq.spring_compression
+        );
+    }
+}
+
+/// `frfsweep merge`: joins the shard directories.
+fn merge(shards: &[PathBuf], out: &std::path::Path, overwrite: bool) -> Result<()> {
+    let s = frfsweep::commands::merge::merge(shards, out, overwrite)?;
+    println!(
+        "merged {} shards: {} variants; wrote {}",
+        shards.len(),
+        s.variants,
+        s.out_dir.display()
+    );
+    Ok(())
+}
+
+/// `frfsweep analytic`: writes the analytic FRF and prints the modes.
+fn analytic(f: &SweepFile, o: &frfsweep::commands::analytic::AnalyticOptions) -> Result<()> {
+    let r = frfsweep::commands::analytic::run(f, o)?;
+    println!(
+        "{} model: body {:.3} Hz (zeta {:.3}), wheel hop {:.3} Hz (zeta {:.3}); wrote {}",
+        if r.exact { "linear" } else { "linearised" },
+        r.natural_frequencies_hz[0],
+        r.damping_ratios[0],
+        r.natural_frequencies_hz[1],
+        r.damping_ratios[1],
+        r.out_dir.display()
+    );
+    Ok(())
+}
+
+/// `frfsweep design-excitation`: writes the designed file and prints the design.
+fn design_excitation(file: PathBuf, target: f64, band: &[f64], out: PathBuf) -> Result<()> {
+    if band.len() != 2 {
+        return Err(frfsweep::Error::InvalidOption {
+            option: "--band".into(),
+            reason: format!("needs LO,HI in Hz (got {} value(s))", band.len()),
+        }
+        .into());
+    }
+    let d = frfsweep::commands::design_excitation::run(
+        &frfsweep::commands::design_excitation::DesignOptions {
+            input: file,
+            target,
+            band: (band[0], band[1]),
+            out: out.clone(),
+        },
+    )?;
+    for n in &d.notes {
+        eprintln!("note: {n}");
+    }
+    println!(
+        "multisine at {:.6} Hz: {} transient + {} measured period(s) x {} realization(s) = {:.3} s \
+         simulated per realization; predicted worst relative FRF error {:.2e}; wrote {}",
+        d.resolution,
+        d.transient_periods,
+        d.periods,
+        d.realizations,
+        d.duration,
+        d.predicted_error,
+        out.display()
+    );
+    Ok(())
+}
+
+/// `frfsweep estimate`: estimates the FRFs of measured histories, with a progress bar unless
+/// quiet.
+fn estimate(opts: &frfsweep::commands::estimate::EstimateOptions, quiet: bool) -> Result<()> {
+    let mut bar = frfsweep::run::progress::Bar::task("estimate", quiet);
+    let e = frfsweep::commands::estimate::run(opts)?;
+    bar.finish();
+    for n in &e.notes {
+        eprintln!("note: {n}");
+    }
+    println!(
+        "{} frequencies, {} segments; wrote {}",
+        e.frfs[0].freqs.len(),
+        e.frfs[0].n_segments,
+        opts.out.display()
+    );
     Ok(())
 }
