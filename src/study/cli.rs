@@ -440,278 +440,302 @@ fn run_study(cmd: StudyCommand) -> Result<()> {
     match cmd {
         StudyCommand::Fit {
             model: FitCommand::Linear(a),
-        } => {
-            let f = reference(&a.common, &a.reference)?;
-            let coarse = match a.coarse.as_slice() {
-                [from, to, step] => Grid {
-                    from: *from,
-                    to: *to,
-                    step: *step,
-                },
-                v => {
-                    return Err(Error::Other(format!(
-                        "--coarse: expected FROM,TO,STEP (got {} values)",
-                        v.len()
-                    )))
-                }
-            };
-            let out = out_dir(a.common.out.as_deref(), &f, "fit-linear");
-            let r = fit_linear::run(&FitLinearOptions {
-                file: f,
-                measured: measured(&a.measured)?,
-                coarse,
-                fine_step: a.fine_step,
-                band_ratio: a.reference.band_ratio.unwrap_or(BAND_RATIO),
-                out,
-                formats: crate::commands::parse_formats(&a.common.formats)?,
-            })?;
-            crate::run::progress::finish_current();
-            println!(
-                "natural frequencies: body {:.3} Hz, wheel hop {:.3} Hz",
-                r.bands.body_hz, r.bands.wheel_hop_hz
-            );
-            for f in &r.fits {
-                println!(
-                    "  {:<28} {:>6}-{:<6} Hz: c = {:>5} N s/m (coarse {}), residual {} dB",
-                    f.band.describe(),
-                    fmt(f.range.0),
-                    fmt(f.range.1),
-                    fmt(f.coefficient),
-                    fmt(f.coarse_best),
-                    fmt(f.residual)
-                );
-            }
-            if !r.extended.is_empty() {
-                println!(
-                    "  (coarse grid extended to {} - {} N s/m: an optimum sat on the edge of --coarse)",
-                    fmt(r.extended[0]),
-                    fmt(r.extended[r.extended.len() - 1])
-                );
-            }
-            println!("{}", fit_linear::verdict(&r));
-            println!(
-                "{} variants in {:.1} s; wrote {}",
-                r.variants,
-                r.seconds,
-                r.out_dir.display()
-            );
-        }
+        } => fit_linear_cmd(&a),
         StudyCommand::Fit {
             model: FitCommand::Bilinear(a),
-        } => {
-            let f = reference(&a.common, &a.reference)?;
-            let out = out_dir(a.common.out.as_deref(), &f, "fit-bilinear");
-            let o = bilinear_options(
-                f,
-                measured(&a.measured)?,
-                &a.search,
-                a.reference.band_ratio.unwrap_or(BAND_RATIO),
-                out.clone(),
-                crate::commands::parse_formats(&a.common.formats)?,
-            )?;
-            let s = fit_bilinear::run(&o)?;
-            crate::run::progress::finish_current();
-            let b = s.best;
-            println!(
-                "FRF fit:  c_low {} N s/m, c_high {} N s/m, knee {} m/s; residual {} dB ({}), {} / {} / {} dB (sprung / unsprung / whole)",
-                fmt(b.damper.c_low),
-                fmt(b.damper.c_high),
-                fmt(b.damper.knee),
-                fmt(b.residual[Band::ALL.iter().position(|&x| x == s.objective).unwrap_or(2)]),
-                s.objective.describe(),
-                fmt(b.residual[0]),
-                fmt(b.residual[1]),
-                fmt(b.residual[2])
-            );
-            if let Some(sf) = s.static_fit {
-                let r = s
-                    .static_residual
-                    .as_ref()
-                    .map(|x| x.0)
-                    .unwrap_or([f64::NAN; 3]);
-                println!(
-                    "static fit (table least squares, same knee): c_low {} N s/m, c_high {} N s/m (RMS force error {} N); FRF residual {} / {} / {} dB",
-                    fmt(sf.damper.c_low),
-                    fmt(sf.damper.c_high),
-                    fmt(sf.rms_error),
-                    fmt(r[0]),
-                    fmt(r[1]),
-                    fmt(r[2])
-                );
-            }
-            if let Some(sf) = s.static_fit_free_knee {
-                println!(
-                    "static fit, knee fitted: c_low {} N s/m, c_high {} N s/m, knee {} m/s (RMS force error {} N)",
-                    fmt(sf.damper.c_low),
-                    fmt(sf.damper.c_high),
-                    fmt(sf.damper.knee),
-                    fmt(sf.rms_error)
-                );
-            }
-            println!(
-                "{} variants in {} sweeps, {:.1} s; wrote {}",
-                s.variants,
-                s.sweeps,
-                s.seconds,
-                out.display()
-            );
+        } => fit_bilinear_cmd(&a),
+        StudyCommand::Ablate(a) => ablate_cmd(&a),
+        StudyCommand::Eusama(a) => eusama_cmd(&a),
+        StudyCommand::Optimize(a) => optimize_cmd(&a),
+        StudyCommand::Report(a) => report_cmd(&a),
+    }
+}
+
+/// Runs `fit linear` and prints the fits per band.
+fn fit_linear_cmd(a: &FitLinearArgs) -> Result<()> {
+    let f = reference(&a.common, &a.reference)?;
+    let coarse = match a.coarse.as_slice() {
+        [from, to, step] => Grid {
+            from: *from,
+            to: *to,
+            step: *step,
+        },
+        v => {
+            return Err(Error::Other(format!(
+                "--coarse: expected FROM,TO,STEP (got {} values)",
+                v.len()
+            )))
         }
-        StudyCommand::Ablate(a) => {
-            let f = reference(&a.common, &a.reference)?;
-            let out = out_dir(a.common.out.as_deref(), &f, "ablate");
-            let band_ratio = a.reference.band_ratio.unwrap_or(BAND_RATIO);
-            let bilinear = match a.bilinear.as_deref() {
-                None => None,
-                Some([l, h]) => Some(Bilinear {
-                    c_low: *l,
-                    c_high: *h,
-                    knee: a.search.knee,
-                }),
-                Some([l, h, k]) => Some(Bilinear {
-                    c_low: *l,
-                    c_high: *h,
-                    knee: *k,
-                }),
-                Some(v) => {
-                    return Err(Error::Other(format!(
-                        "--bilinear: expected C_LOW,C_HIGH[,KNEE] (got {} values)",
-                        v.len()
-                    )))
-                }
-            };
-            if let Some(b) = bilinear {
-                if !(b.c_low >= 0.0 && b.c_high >= 0.0 && b.knee > 0.0) {
-                    return Err(Error::Other(format!(
-                        "--bilinear: need c_low, c_high >= 0 and knee > 0 (got {}, {}, {})",
-                        b.c_low, b.c_high, b.knee
-                    )));
-                }
-            }
-            let fit =
-                bilinear_options(f.clone(), None, &a.search, band_ratio, out.clone(), vec![])?;
-            let r = ablate::run(&AblateOptions {
-                file: f,
-                bilinear,
-                fit: Some(fit),
-                band_ratio,
-                out: out.clone(),
-                formats: crate::commands::parse_formats(&a.common.formats)?,
-            })?;
-            crate::run::progress::finish_current();
-            println!(
-                "residual [dB] against the full damper (sprung / unsprung / whole band), largest deviation:"
-            );
-            for row in &r.rows {
-                println!(
-                    "  {:<44} {:>6} / {:>6} / {:>6}   {}",
-                    row.label,
-                    fmt(row.vs_full[0]),
-                    fmt(row.vs_full[1]),
-                    fmt(row.vs_full[2]),
-                    row.max_deviation
-                        .as_ref()
-                        .map(|(db, f, resp, region)| format!(
-                            "{} dB at {} Hz ({resp}, {region})",
-                            fmt(*db),
-                            fmt(*f)
-                        ))
-                        .unwrap_or_else(|| "-".into())
-                );
-            }
-            println!("{:.1} s; wrote {}", r.seconds, out.display());
+    };
+    let out = out_dir(a.common.out.as_deref(), &f, "fit-linear");
+    let r = fit_linear::run(&FitLinearOptions {
+        file: f,
+        measured: measured(&a.measured)?,
+        coarse,
+        fine_step: a.fine_step,
+        band_ratio: a.reference.band_ratio.unwrap_or(BAND_RATIO),
+        out,
+        formats: crate::commands::parse_formats(&a.common.formats)?,
+    })?;
+    crate::run::progress::finish_current();
+    println!(
+        "natural frequencies: body {:.3} Hz, wheel hop {:.3} Hz",
+        r.bands.body_hz, r.bands.wheel_hop_hz
+    );
+    for f in &r.fits {
+        println!(
+            "  {:<28} {:>6}-{:<6} Hz: c = {:>5} N s/m (coarse {}), residual {} dB",
+            f.band.describe(),
+            fmt(f.range.0),
+            fmt(f.range.1),
+            fmt(f.coefficient),
+            fmt(f.coarse_best),
+            fmt(f.residual)
+        );
+    }
+    if !r.extended.is_empty() {
+        println!(
+            "  (coarse grid extended to {} - {} N s/m: an optimum sat on the edge of --coarse)",
+            fmt(r.extended[0]),
+            fmt(r.extended[r.extended.len() - 1])
+        );
+    }
+    println!("{}", fit_linear::verdict(&r));
+    println!(
+        "{} variants in {:.1} s; wrote {}",
+        r.variants,
+        r.seconds,
+        r.out_dir.display()
+    );
+    Ok(())
+}
+
+/// Runs `fit bilinear` and prints the FRF and static fits.
+fn fit_bilinear_cmd(a: &FitBilinearArgs) -> Result<()> {
+    let f = reference(&a.common, &a.reference)?;
+    let out = out_dir(a.common.out.as_deref(), &f, "fit-bilinear");
+    let o = bilinear_options(
+        f,
+        measured(&a.measured)?,
+        &a.search,
+        a.reference.band_ratio.unwrap_or(BAND_RATIO),
+        out.clone(),
+        crate::commands::parse_formats(&a.common.formats)?,
+    )?;
+    let s = fit_bilinear::run(&o)?;
+    crate::run::progress::finish_current();
+    let b = s.best;
+    println!(
+        "FRF fit:  c_low {} N s/m, c_high {} N s/m, knee {} m/s; residual {} dB ({}), {} / {} / {} dB (sprung / unsprung / whole)",
+        fmt(b.damper.c_low),
+        fmt(b.damper.c_high),
+        fmt(b.damper.knee),
+        fmt(b.residual[Band::ALL.iter().position(|&x| x == s.objective).unwrap_or(2)]),
+        s.objective.describe(),
+        fmt(b.residual[0]),
+        fmt(b.residual[1]),
+        fmt(b.residual[2])
+    );
+    if let Some(sf) = s.static_fit {
+        let r = s
+            .static_residual
+            .as_ref()
+            .map(|x| x.0)
+            .unwrap_or([f64::NAN; 3]);
+        println!(
+            "static fit (table least squares, same knee): c_low {} N s/m, c_high {} N s/m (RMS force error {} N); FRF residual {} / {} / {} dB",
+            fmt(sf.damper.c_low),
+            fmt(sf.damper.c_high),
+            fmt(sf.rms_error),
+            fmt(r[0]),
+            fmt(r[1]),
+            fmt(r[2])
+        );
+    }
+    if let Some(sf) = s.static_fit_free_knee {
+        println!(
+            "static fit, knee fitted: c_low {} N s/m, c_high {} N s/m, knee {} m/s (RMS force error {} N)",
+            fmt(sf.damper.c_low),
+            fmt(sf.damper.c_high),
+            fmt(sf.damper.knee),
+            fmt(sf.rms_error)
+        );
+    }
+    println!(
+        "{} variants in {} sweeps, {:.1} s; wrote {}",
+        s.variants,
+        s.sweeps,
+        s.seconds,
+        out.display()
+    );
+    Ok(())
+}
+
+/// Runs `ablate` and prints the residual of each ablation.
+fn ablate_cmd(a: &AblateArgs) -> Result<()> {
+    let f = reference(&a.common, &a.reference)?;
+    let out = out_dir(a.common.out.as_deref(), &f, "ablate");
+    let band_ratio = a.reference.band_ratio.unwrap_or(BAND_RATIO);
+    let bilinear = match a.bilinear.as_deref() {
+        None => None,
+        Some([l, h]) => Some(Bilinear {
+            c_low: *l,
+            c_high: *h,
+            knee: a.search.knee,
+        }),
+        Some([l, h, k]) => Some(Bilinear {
+            c_low: *l,
+            c_high: *h,
+            knee: *k,
+        }),
+        Some(v) => {
+            return Err(Error::Other(format!(
+                "--bilinear: expected C_LOW,C_HIGH[,KNEE] (got {} values)",
+                v.len()
+            )))
         }
-        StudyCommand::Eusama(a) => {
-            let f = file(&a.common, "<built-in paper-eusama>", super::PAPER_EUSAMA)?;
-            let out = out_dir(a.common.out.as_deref(), &f, "eusama");
-            let r = eusama::run(&EusamaOptions {
-                file: f,
-                run_down: a.run_down.then_some(true),
-                amplitude: a.amplitude,
-                resolution: a.resolution,
-                chunk: a.chunk,
-                plot_variants: a.plot_variants,
-                out,
-                formats: crate::commands::parse_formats(&a.common.formats)?,
-            })?;
-            crate::run::progress::finish_current();
-            println!("variant  W [N]   F_min [N]  EU [%]  rating              f(F_min) [Hz]  EU from FRF [%]");
-            for x in r.results.iter().take(40) {
-                println!(
-                    "{:>7}  {:>6}  {:>9}  {:>6}  {:<18}  {:>13}  {:>15}",
-                    x.variant,
-                    fmt(x.static_load),
-                    fmt(x.min_load),
-                    fmt(x.eu_percent),
-                    if x.diverged {
-                        "diverged"
-                    } else {
-                        x.rating().name()
-                    },
-                    fmt(x.f_min),
-                    fmt(x.eu_frf_percent)
-                );
-            }
-            if r.results.len() > 40 {
-                println!("... {} variants in all (eusama.csv)", r.results.len());
-            }
-            println!("{:.1} s; wrote {}", r.seconds, r.out_dir.display());
-        }
-        StudyCommand::Optimize(a) => {
-            let f = file(
-                &a.common,
-                "<built-in paper-optimize>",
-                super::PAPER_OPTIMIZE,
-            )?;
-            let out = out_dir(a.common.out.as_deref(), &f, "optimize");
-            let r = optimize::run(&OptimizeOptions {
-                file: f,
-                classes: a.classes.clone(),
-                speeds: a.speeds.clone(),
-                amplitudes: a.amplitudes.clone(),
-                weighting: !a.no_weighting,
-                eusama: !a.no_eusama,
-                road_holding: match a.road_holding {
-                    HoldingArg::Rms => RoadHolding::Rms,
-                    HoldingArg::Eusama => RoadHolding::Eusama,
-                },
-                max_deflection: a.max_deflection,
-                max_bump_stop: a.max_bump_stop,
-                resolution: a.resolution,
-                chunk: a.chunk,
-                batch: a.batch_size.unwrap_or(0),
-                out: out.clone(),
-                formats: crate::commands::parse_formats(&a.common.formats)?,
-            })?;
-            crate::run::progress::finish_current();
-            for (c, cond) in r.conditions.iter().enumerate() {
-                println!(
-                    "{:<24} {} variants, {} feasible, Pareto front {}",
-                    cond.label,
-                    r.variants,
-                    r.feasible[c].iter().filter(|&&x| x).count(),
-                    r.fronts[c].len()
-                );
-            }
-            if r.conditions.len() > 1 {
-                println!("combined front {}", r.combined_front.len());
-            }
-            println!(
-                "{:.3e} variant-steps in {:.1} s; wrote {}",
-                r.variant_steps as f64,
-                r.seconds,
-                out.display()
-            );
-        }
-        StudyCommand::Report(a) => {
-            let r = super::report::run(&a.dir)?;
-            println!(
-                "{} tables, {} figures; wrote {} and {}",
-                r.report.tables.len(),
-                r.report.figures.len(),
-                r.markdown.display(),
-                r.html.display()
-            );
+    };
+    if let Some(b) = bilinear {
+        if !(b.c_low >= 0.0 && b.c_high >= 0.0 && b.knee > 0.0) {
+            return Err(Error::Other(format!(
+                "--bilinear: need c_low, c_high >= 0 and knee > 0 (got {}, {}, {})",
+                b.c_low, b.c_high, b.knee
+            )));
         }
     }
+    let fit = bilinear_options(f.clone(), None, &a.search, band_ratio, out.clone(), vec![])?;
+    let r = ablate::run(&AblateOptions {
+        file: f,
+        bilinear,
+        fit: Some(fit),
+        band_ratio,
+        out: out.clone(),
+        formats: crate::commands::parse_formats(&a.common.formats)?,
+    })?;
+    crate::run::progress::finish_current();
+    println!(
+        "residual [dB] against the full damper (sprung / unsprung / whole band), largest deviation:"
+    );
+    for row in &r.rows {
+        println!(
+            "  {:<44} {:>6} / {:>6} / {:>6}   {}",
+            row.label,
+            fmt(row.vs_full[0]),
+            fmt(row.vs_full[1]),
+            fmt(row.vs_full[2]),
+            row.max_deviation
+                .as_ref()
+                .map(|(db, f, resp, region)| format!(
+                    "{} dB at {} Hz ({resp}, {region})",
+                    fmt(*db),
+                    fmt(*f)
+                ))
+                .unwrap_or_else(|| "-".into())
+        );
+    }
+    println!("{:.1} s; wrote {}", r.seconds, out.display());
+    Ok(())
+}
+
+/// Runs `eusama` and prints the first 40 results.
+fn eusama_cmd(a: &EusamaArgs) -> Result<()> {
+    let f = file(&a.common, "<built-in paper-eusama>", super::PAPER_EUSAMA)?;
+    let out = out_dir(a.common.out.as_deref(), &f, "eusama");
+    let r = eusama::run(&EusamaOptions {
+        file: f,
+        run_down: a.run_down.then_some(true),
+        amplitude: a.amplitude,
+        resolution: a.resolution,
+        chunk: a.chunk,
+        plot_variants: a.plot_variants,
+        out,
+        formats: crate::commands::parse_formats(&a.common.formats)?,
+    })?;
+    crate::run::progress::finish_current();
+    println!(
+        "variant  W [N]   F_min [N]  EU [%]  rating              f(F_min) [Hz]  EU from FRF [%]"
+    );
+    for x in r.results.iter().take(40) {
+        println!(
+            "{:>7}  {:>6}  {:>9}  {:>6}  {:<18}  {:>13}  {:>15}",
+            x.variant,
+            fmt(x.static_load),
+            fmt(x.min_load),
+            fmt(x.eu_percent),
+            if x.diverged {
+                "diverged"
+            } else {
+                x.rating().name()
+            },
+            fmt(x.f_min),
+            fmt(x.eu_frf_percent)
+        );
+    }
+    if r.results.len() > 40 {
+        println!("... {} variants in all (eusama.csv)", r.results.len());
+    }
+    println!("{:.1} s; wrote {}", r.seconds, r.out_dir.display());
+    Ok(())
+}
+
+/// Runs `optimize` and prints each condition's front.
+fn optimize_cmd(a: &OptimizeArgs) -> Result<()> {
+    let f = file(
+        &a.common,
+        "<built-in paper-optimize>",
+        super::PAPER_OPTIMIZE,
+    )?;
+    let out = out_dir(a.common.out.as_deref(), &f, "optimize");
+    let r = optimize::run(&OptimizeOptions {
+        file: f,
+        classes: a.classes.clone(),
+        speeds: a.speeds.clone(),
+        amplitudes: a.amplitudes.clone(),
+        weighting: !a.no_weighting,
+        eusama: !a.no_eusama,
+        road_holding: match a.road_holding {
+            HoldingArg::Rms => RoadHolding::Rms,
+            HoldingArg::Eusama => RoadHolding::Eusama,
+        },
+        max_deflection: a.max_deflection,
+        max_bump_stop: a.max_bump_stop,
+        resolution: a.resolution,
+        chunk: a.chunk,
+        batch: a.batch_size.unwrap_or(0),
+        out: out.clone(),
+        formats: crate::commands::parse_formats(&a.common.formats)?,
+    })?;
+    crate::run::progress::finish_current();
+    for (c, cond) in r.conditions.iter().enumerate() {
+        println!(
+            "{:<24} {} variants, {} feasible, Pareto front {}",
+            cond.label,
+            r.variants,
+            r.feasible[c].iter().filter(|&&x| x).count(),
+            r.fronts[c].len()
+        );
+    }
+    if r.conditions.len() > 1 {
+        println!("combined front {}", r.combined_front.len());
+    }
+    println!(
+        "{:.3e} variant-steps in {:.1} s; wrote {}",
+        r.variant_steps as f64,
+        r.seconds,
+        out.display()
+    );
+    Ok(())
+}
+
+/// Writes the report of a directory and says where.
+fn report_cmd(a: &ReportArgs) -> Result<()> {
+    let r = super::report::run(&a.dir)?;
+    println!(
+        "{} tables, {} figures; wrote {} and {}",
+        r.report.tables.len(),
+        r.report.figures.len(),
+        r.markdown.display(),
+        r.html.display()
+    );
     Ok(())
 }
