@@ -75,130 +75,32 @@ pub fn write(
         eprintln!("{line}");
         return Ok(vec![]);
     }
-    let out = |stem: &str| Output::new(dir.join(stem)).formats(&formats);
-    let mut written = Vec::new();
-    let mut record = |paths: Vec<std::path::PathBuf>| {
-        written.extend(
-            paths
-                .iter()
-                .filter_map(|p| p.file_name())
-                .map(|n| n.to_string_lossy().into_owned()),
-        )
+    let mut fig = Figures {
+        dir,
+        formats,
+        file,
+        res,
+        written: Vec::new(),
     };
-    let name = &file.spec.name;
     // Welch FRFs, overlaid per response: the BLA with its distortion band for a multisine,
     // H1 with its random-error band otherwise.
     let with_spectra: Vec<usize> = (0..res.variants.len())
         .filter(|&i| res.variants[i].spectra.is_some())
         .collect();
-    let bla = super::bla::of_run(file, res);
-    if let Some(b) = &bla {
+    if let Some(b) = super::bla::of_run(file, res) {
         for (k, r) in res.responses.iter().enumerate() {
-            record(plot::bode(
-                out(&format!("bode_{}", r.name())),
-                &bla_bode(file, res, b, k),
-            )?);
+            fig.bode(&format!("bode_{}", r.name()), &bla_bode(file, res, &b, k))?;
         }
     } else if !with_spectra.is_empty() {
-        let pick: Vec<usize> = spread(with_spectra.len(), MAX_OVERLAY)
-            .into_iter()
-            .map(|k| with_spectra[k])
-            .collect();
-        for (k, r) in res.responses.iter().enumerate() {
-            let mut series = Vec::new();
-            for (n, &i) in pick.iter().enumerate() {
-                let s = res.variants[i]
-                    .spectra
-                    .as_ref()
-                    .expect("picked with spectra");
-                let gain: Vec<f64> = s.h1[k].iter().map(|h| h.norm()).collect();
-                let mut curve = Series::new(
-                    format!("H1, {}", label(file, i)),
-                    s.freqs.clone(),
-                    gain.clone(),
-                )
-                .phase(s.h1[k].iter().map(|h| h.arg()).collect());
-                if let Some(eps) = h1_random_error(res, i, k) {
-                    let text = if n == 0 { H1_BAND } else { "" };
-                    curve = curve.band(Band::relative(text, &gain, &eps));
-                }
-                series.push(curve);
-            }
-            let first = res.variants[pick[0]].spectra.as_ref().expect("picked");
-            let f: Vec<f64> = first.freqs.iter().copied().filter(|&f| f > 0.0).collect();
-            series.extend(analytic_series(&res.plans[pick[0]].car, *r, f));
-            let title = format!(
-                "{name}: {} / road displacement{}",
-                r.name(),
-                chirp_note(res)
-            );
-            record(plot::bode(
-                out(&format!("bode_{}", r.name())),
-                &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
-            )?);
-        }
+        welch_bodes(&mut fig, &with_spectra)?;
     }
     if !with_spectra.is_empty() {
-        let s = first_spectra(res, &with_spectra);
-        let series = res
-            .responses
-            .iter()
-            .enumerate()
-            .map(|(k, r)| XySeries::new(r.name(), s.freqs.clone(), s.coherence[k].clone()))
-            .collect();
-        record(plot::lines(
-            out("coherence"),
-            &LinePlot {
-                title: format!("{name}: coherence, {}", label(file, with_spectra[0])),
-                x_label: "Frequency [Hz]".into(),
-                y_label: "Magnitude-squared coherence [1]".into(),
-                series,
-                log_x: true,
-                log_y: false,
-                bands: vec![],
-            },
-        )?);
+        coherence(&mut fig, &with_spectra)?;
     }
     // Chirp per level of one axis (the paper's method as a map): H1 gain over axis x frequency.
     if !with_spectra.is_empty() && file.axes.len() == 1 && with_spectra.len() == res.variants.len()
     {
-        let a = &file.axes[0];
-        let freqs = first_spectra(res, &with_spectra).freqs.clone();
-        let keep: Vec<usize> = (0..freqs.len()).filter(|&j| freqs[j] > 0.0).collect();
-        let sorted = a.values.windows(2).all(|w| w[1] > w[0]);
-        if sorted && a.values.len() > 1 {
-            for (k, r) in res.responses.iter().enumerate() {
-                let z: Vec<f64> = res
-                    .variants
-                    .iter()
-                    .flat_map(|v| {
-                        let s = v.spectra.as_ref().expect("all have spectra");
-                        keep.iter().map(move |&j| s.h1[k][j].norm())
-                    })
-                    .collect();
-                record(plot::heatmap(
-                    out(&format!("map_h1_gain_{}", r.name())),
-                    &HeatMap {
-                        title: format!(
-                            "{name}: H1 gain of {} (chirp per level){}",
-                            r.name(),
-                            chirp_note(res)
-                        ),
-                        x: keep.iter().map(|&j| freqs[j]).collect(),
-                        y: shown(&a.parameter, &a.values),
-                        z,
-                        x_label: "Frequency [Hz]".into(),
-                        y_label: axis_label(&a.parameter),
-                        z_label: format!("Gain [{}]", r.frf_unit()),
-                        log_x: true,
-                        log_y: a.values.iter().all(|&v| v > 0.0)
-                            && a.values[a.values.len() - 1] / a.values[0] > 20.0,
-                        log_z: true,
-                        outlines: vec![],
-                    },
-                )?);
-            }
-        }
+        chirp_maps(&mut fig, &with_spectra)?;
     }
     // First-harmonic maps.
     let has_frf = res
@@ -207,134 +109,325 @@ pub fn write(
         .map(|v| !v.frf.is_empty())
         .unwrap_or(false);
     if has_frf && file.axes.len() == 2 && file.is_grid() {
-        let (ya, xa) = (&file.axes[0], &file.axes[1]);
-        let log = |v: &[f64]| v.iter().all(|&x| x > 0.0) && v[v.len() - 1] / v[0] > 20.0;
-        for (k, r) in res.responses.iter().enumerate() {
-            let z: Vec<f64> = res.variants.iter().map(|v| v.frf[k].norm()).collect();
-            record(plot::heatmap(
-                out(&format!("map_gain_{}", r.name())),
-                &HeatMap {
-                    title: format!("{name}: first-harmonic gain of {}", r.name()),
-                    x: shown(&xa.parameter, &xa.values),
-                    y: shown(&ya.parameter, &ya.values),
-                    z: z.clone(),
-                    x_label: axis_label(&xa.parameter),
-                    y_label: axis_label(&ya.parameter),
-                    z_label: format!("Gain [{}]", r.frf_unit()),
-                    log_x: log(&xa.values),
-                    log_y: log(&ya.values),
-                    log_z: true,
-                    outlines: contact_outlines(res),
-                },
-            )?);
-            let nx = xa.values.len();
-            let series = spread(ya.values.len(), 6)
-                .into_iter()
-                .map(|j| {
-                    Series::new(
-                        super::names::assignment(&ya.parameter, ya.values[j]),
-                        shown(&xa.parameter, &xa.values),
-                        z[j * nx..(j + 1) * nx].to_vec(),
-                    )
-                    .phase(
-                        res.variants[j * nx..(j + 1) * nx]
-                            .iter()
-                            .map(|v| v.frf[k].arg())
-                            .collect(),
-                    )
-                })
-                .collect();
-            if xa.parameter == "excitation.frequency" {
-                let title = format!(
-                    "{name}: {} at selected {}",
-                    r.name(),
-                    super::names::quantity(&ya.parameter).name.to_lowercase()
-                );
-                record(plot::bode(
-                    out(&format!("bode_{}", r.name())),
-                    &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
-                )?);
-            }
-        }
+        harmonic_maps(&mut fig)?;
     } else if has_frf && file.axes.len() == 1 && file.axes[0].parameter == "excitation.frequency" {
-        let f = file.axes[0].values.clone();
-        for (k, r) in res.responses.iter().enumerate() {
-            let mut series = vec![Series::new(
-                "stepped sine",
-                f.clone(),
-                res.variants.iter().map(|v| v.frf[k].norm()).collect(),
-            )
-            .phase(res.variants.iter().map(|v| v.frf[k].arg()).collect())
-            .style(LineStyle::Markers)];
-            series.extend(analytic_series(&res.plans[0].car, *r, f.clone()));
-            let title = format!("{name}: {} / road displacement", r.name());
-            record(plot::bode(
-                out(&format!("bode_{}", r.name())),
-                &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
-            )?);
-        }
+        stepped_sine_bodes(&mut fig)?;
     }
     // Deflection PDFs.
     if let Some(edges) = &res.histogram_edges {
-        let centres: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
-        let w = edges[1] - edges[0];
-        let pick = if file.axes.len() == 2 && file.is_grid() {
-            // one curve per value of the first axis (amplitude), at the last-axis value with
-            // the widest spread of deflection
-            let nx = file.axes[1].values.len();
-            spread(file.axes[0].values.len(), 6)
-                .into_iter()
-                .map(|j| j * nx + nx / 2)
-                .collect()
-        } else {
-            spread(res.variants.len(), MAX_OVERLAY)
-        };
-        // the deflection axis spans the bins the drawn curves reach (one empty bin either side),
-        // not the histogram's whole configured range
-        let used = |c: &Vec<u64>| {
-            let first = c.iter().position(|&n| n > 0)?;
-            let last = c.iter().rposition(|&n| n > 0)?;
-            Some((first, last))
-        };
-        let (lo, hi) = pick
-            .iter()
-            .filter_map(|&i| res.variants[i].histogram.as_ref().and_then(used))
-            .fold((usize::MAX, 0), |(a, b), (f, l)| (a.min(f), b.max(l)));
-        let (lo, hi) = if lo > hi {
-            (0, centres.len().saturating_sub(1))
-        } else {
-            (lo.saturating_sub(1), (hi + 1).min(centres.len() - 1))
-        };
-        let series = pick
-            .iter()
-            .filter_map(|&i| {
-                let c = res.variants[i].histogram.as_ref()?;
-                let total: u64 = c.iter().sum::<u64>().max(1);
-                Some(XySeries::new(
-                    label(file, i),
-                    centres[lo..=hi].iter().map(|x| x * 1000.0).collect(),
-                    c[lo..=hi]
-                        .iter()
-                        .map(|&n| n as f64 / (total as f64 * w * 1000.0))
-                        .collect(),
-                ))
-            })
-            .collect();
-        record(plot::lines(
-            out("deflection_pdf"),
-            &LinePlot {
-                title: format!("{name}: suspension deflection (compression positive)"),
-                x_label: "Deflection [mm]".into(),
-                y_label: "Probability density [1/mm]".into(),
-                series,
-                log_x: false,
-                log_y: false,
-                bands: vec![],
-            },
-        )?);
+        deflection_pdf(&mut fig, edges)?;
     }
     let _ = validation;
-    Ok(written)
+    Ok(fig.written)
+}
+
+/// The figures of a run being written: where, in which formats, and the files so far.
+struct Figures<'a> {
+    dir: &'a Path,
+    formats: Vec<Format>,
+    file: &'a SweepFile,
+    res: &'a SweepResults,
+    written: Vec<String>,
+}
+
+impl Figures<'_> {
+    /// Where the figure with file stem `stem` goes.
+    fn out(&self, stem: &str) -> Output {
+        Output::new(self.dir.join(stem)).formats(&self.formats)
+    }
+
+    /// Records the files a plot wrote.
+    fn record(&mut self, paths: Vec<std::path::PathBuf>) {
+        self.written.extend(
+            paths
+                .iter()
+                .filter_map(|p| p.file_name())
+                .map(|n| n.to_string_lossy().into_owned()),
+        )
+    }
+
+    /// Draws a Bode plot.
+    fn bode(&mut self, stem: &str, p: &BodePlot) -> Result<()> {
+        let paths = plot::bode(self.out(stem), p)?;
+        self.record(paths);
+        Ok(())
+    }
+
+    /// Draws a line plot.
+    fn lines(&mut self, stem: &str, p: &LinePlot) -> Result<()> {
+        let paths = plot::lines(self.out(stem), p)?;
+        self.record(paths);
+        Ok(())
+    }
+
+    /// Draws a heat map.
+    fn heatmap(&mut self, stem: &str, m: &HeatMap) -> Result<()> {
+        let paths = plot::heatmap(self.out(stem), m)?;
+        self.record(paths);
+        Ok(())
+    }
+}
+
+/// `bode_<response>`: H1 of at most [`MAX_OVERLAY`] variants with spectra, each with its
+/// random-error band, and the analytic FRF of the first.
+fn welch_bodes(fig: &mut Figures, with_spectra: &[usize]) -> Result<()> {
+    let (file, res) = (fig.file, fig.res);
+    let pick: Vec<usize> = spread(with_spectra.len(), MAX_OVERLAY)
+        .into_iter()
+        .map(|k| with_spectra[k])
+        .collect();
+    for (k, r) in res.responses.iter().enumerate() {
+        let mut series = Vec::new();
+        for (n, &i) in pick.iter().enumerate() {
+            let s = res.variants[i]
+                .spectra
+                .as_ref()
+                .expect("picked with spectra");
+            let gain: Vec<f64> = s.h1[k].iter().map(|h| h.norm()).collect();
+            let mut curve = Series::new(
+                format!("H1, {}", label(file, i)),
+                s.freqs.clone(),
+                gain.clone(),
+            )
+            .phase(s.h1[k].iter().map(|h| h.arg()).collect());
+            if let Some(eps) = h1_random_error(res, i, k) {
+                let text = if n == 0 { H1_BAND } else { "" };
+                curve = curve.band(Band::relative(text, &gain, &eps));
+            }
+            series.push(curve);
+        }
+        let first = res.variants[pick[0]].spectra.as_ref().expect("picked");
+        let f: Vec<f64> = first.freqs.iter().copied().filter(|&f| f > 0.0).collect();
+        series.extend(analytic_series(&res.plans[pick[0]].car, *r, f));
+        let title = format!(
+            "{}: {} / road displacement{}",
+            file.spec.name,
+            r.name(),
+            chirp_note(res)
+        );
+        fig.bode(
+            &format!("bode_{}", r.name()),
+            &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
+        )?;
+    }
+    Ok(())
+}
+
+/// `coherence`: every response's coherence of the first variant with spectra.
+fn coherence(fig: &mut Figures, with_spectra: &[usize]) -> Result<()> {
+    let (file, res) = (fig.file, fig.res);
+    let s = first_spectra(res, with_spectra);
+    let series = res
+        .responses
+        .iter()
+        .enumerate()
+        .map(|(k, r)| XySeries::new(r.name(), s.freqs.clone(), s.coherence[k].clone()))
+        .collect();
+    fig.lines(
+        "coherence",
+        &LinePlot {
+            title: format!(
+                "{}: coherence, {}",
+                file.spec.name,
+                label(file, with_spectra[0])
+            ),
+            x_label: "Frequency [Hz]".into(),
+            y_label: "Magnitude-squared coherence [1]".into(),
+            series,
+            log_x: true,
+            log_y: false,
+            bands: vec![],
+        },
+    )
+}
+
+/// `map_h1_gain_<response>`: the H1 gain over the one (increasing) axis and frequency.
+fn chirp_maps(fig: &mut Figures, with_spectra: &[usize]) -> Result<()> {
+    let (file, res) = (fig.file, fig.res);
+    let a = &file.axes[0];
+    let freqs = first_spectra(res, with_spectra).freqs.clone();
+    let keep: Vec<usize> = (0..freqs.len()).filter(|&j| freqs[j] > 0.0).collect();
+    let sorted = a.values.windows(2).all(|w| w[1] > w[0]);
+    if !(sorted && a.values.len() > 1) {
+        return Ok(());
+    }
+    for (k, r) in res.responses.iter().enumerate() {
+        let z: Vec<f64> = res
+            .variants
+            .iter()
+            .flat_map(|v| {
+                let s = v.spectra.as_ref().expect("all have spectra");
+                keep.iter().map(move |&j| s.h1[k][j].norm())
+            })
+            .collect();
+        fig.heatmap(
+            &format!("map_h1_gain_{}", r.name()),
+            &HeatMap {
+                title: format!(
+                    "{}: H1 gain of {} (chirp per level){}",
+                    file.spec.name,
+                    r.name(),
+                    chirp_note(res)
+                ),
+                x: keep.iter().map(|&j| freqs[j]).collect(),
+                y: shown(&a.parameter, &a.values),
+                z,
+                x_label: "Frequency [Hz]".into(),
+                y_label: axis_label(&a.parameter),
+                z_label: format!("Gain [{}]", r.frf_unit()),
+                log_x: true,
+                log_y: a.values.iter().all(|&v| v > 0.0)
+                    && a.values[a.values.len() - 1] / a.values[0] > 20.0,
+                log_z: true,
+                outlines: vec![],
+            },
+        )?;
+    }
+    Ok(())
+}
+
+/// `map_gain_<response>` over a two-axis grid with the contact regions outlined, and, when
+/// the second axis is the frequency, `bode_<response>` at up to 6 values of the first.
+fn harmonic_maps(fig: &mut Figures) -> Result<()> {
+    let (file, res) = (fig.file, fig.res);
+    let name = &file.spec.name;
+    let (ya, xa) = (&file.axes[0], &file.axes[1]);
+    let log = |v: &[f64]| v.iter().all(|&x| x > 0.0) && v[v.len() - 1] / v[0] > 20.0;
+    for (k, r) in res.responses.iter().enumerate() {
+        let z: Vec<f64> = res.variants.iter().map(|v| v.frf[k].norm()).collect();
+        fig.heatmap(
+            &format!("map_gain_{}", r.name()),
+            &HeatMap {
+                title: format!("{name}: first-harmonic gain of {}", r.name()),
+                x: shown(&xa.parameter, &xa.values),
+                y: shown(&ya.parameter, &ya.values),
+                z: z.clone(),
+                x_label: axis_label(&xa.parameter),
+                y_label: axis_label(&ya.parameter),
+                z_label: format!("Gain [{}]", r.frf_unit()),
+                log_x: log(&xa.values),
+                log_y: log(&ya.values),
+                log_z: true,
+                outlines: contact_outlines(res),
+            },
+        )?;
+        let nx = xa.values.len();
+        let series = spread(ya.values.len(), 6)
+            .into_iter()
+            .map(|j| {
+                Series::new(
+                    super::names::assignment(&ya.parameter, ya.values[j]),
+                    shown(&xa.parameter, &xa.values),
+                    z[j * nx..(j + 1) * nx].to_vec(),
+                )
+                .phase(
+                    res.variants[j * nx..(j + 1) * nx]
+                        .iter()
+                        .map(|v| v.frf[k].arg())
+                        .collect(),
+                )
+            })
+            .collect();
+        if xa.parameter == "excitation.frequency" {
+            let title = format!(
+                "{name}: {} at selected {}",
+                r.name(),
+                super::names::quantity(&ya.parameter).name.to_lowercase()
+            );
+            fig.bode(
+                &format!("bode_{}", r.name()),
+                &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// `bode_<response>` of a stepped sine over the frequency axis, with the analytic FRF.
+fn stepped_sine_bodes(fig: &mut Figures) -> Result<()> {
+    let (file, res) = (fig.file, fig.res);
+    let f = file.axes[0].values.clone();
+    for (k, r) in res.responses.iter().enumerate() {
+        let mut series = vec![Series::new(
+            "stepped sine",
+            f.clone(),
+            res.variants.iter().map(|v| v.frf[k].norm()).collect(),
+        )
+        .phase(res.variants.iter().map(|v| v.frf[k].arg()).collect())
+        .style(LineStyle::Markers)];
+        series.extend(analytic_series(&res.plans[0].car, *r, f.clone()));
+        let title = format!("{}: {} / road displacement", file.spec.name, r.name());
+        fig.bode(
+            &format!("bode_{}", r.name()),
+            &BodePlot::frf(title, format!("Gain [{}]", r.frf_unit()), series),
+        )?;
+    }
+    Ok(())
+}
+
+/// `deflection_pdf`: the suspension deflection PDF (1/mm over mm) of a few variants, over the
+/// bins the drawn curves reach.
+fn deflection_pdf(fig: &mut Figures, edges: &[f64]) -> Result<()> {
+    let (file, res) = (fig.file, fig.res);
+    let centres: Vec<f64> = edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    let w = edges[1] - edges[0];
+    let pick = if file.axes.len() == 2 && file.is_grid() {
+        // one curve per value of the first axis (amplitude), at the last-axis value with
+        // the widest spread of deflection
+        let nx = file.axes[1].values.len();
+        spread(file.axes[0].values.len(), 6)
+            .into_iter()
+            .map(|j| j * nx + nx / 2)
+            .collect()
+    } else {
+        spread(res.variants.len(), MAX_OVERLAY)
+    };
+    // the deflection axis spans the bins the drawn curves reach (one empty bin either side),
+    // not the histogram's whole configured range
+    let used = |c: &Vec<u64>| {
+        let first = c.iter().position(|&n| n > 0)?;
+        let last = c.iter().rposition(|&n| n > 0)?;
+        Some((first, last))
+    };
+    let (lo, hi) = pick
+        .iter()
+        .filter_map(|&i| res.variants[i].histogram.as_ref().and_then(used))
+        .fold((usize::MAX, 0), |(a, b), (f, l)| (a.min(f), b.max(l)));
+    let (lo, hi) = if lo > hi {
+        (0, centres.len().saturating_sub(1))
+    } else {
+        (lo.saturating_sub(1), (hi + 1).min(centres.len() - 1))
+    };
+    let series = pick
+        .iter()
+        .filter_map(|&i| {
+            let c = res.variants[i].histogram.as_ref()?;
+            let total: u64 = c.iter().sum::<u64>().max(1);
+            Some(XySeries::new(
+                label(file, i),
+                centres[lo..=hi].iter().map(|x| x * 1000.0).collect(),
+                c[lo..=hi]
+                    .iter()
+                    .map(|&n| n as f64 / (total as f64 * w * 1000.0))
+                    .collect(),
+            ))
+        })
+        .collect();
+    fig.lines(
+        "deflection_pdf",
+        &LinePlot {
+            title: format!(
+                "{}: suspension deflection (compression positive)",
+                file.spec.name
+            ),
+            x_label: "Deflection [mm]".into(),
+            y_label: "Probability density [1/mm]".into(),
+            series,
+            log_x: false,
+            log_y: false,
+            bands: vec![],
+        },
+    )
 }
 
 /// The legend entry of the H1 random-error band (drawn about every H1 curve in its colour).
