@@ -33,12 +33,13 @@
 //! and for a free knee the best of a 0.005 m/s grid of knees.
 
 use super::fit_linear::{reference_frf, round, run_candidates, Measured};
+use super::fit_output;
 use super::frf::{self, Band, Bands, FrfSet};
 use super::output::{StudyDir, Table};
 use super::{fmt, since};
 use crate::error::{Error, Result};
 use crate::model::{DamperCurve, Response};
-use crate::plot::{self, BodePlot, Format, HeatMap, LinePlot, LineStyle, Series, XySeries};
+use crate::plot::{self, Format, HeatMap, LinePlot, LineStyle, XySeries};
 use crate::sweep::SweepFile;
 use serde_json::json;
 use std::path::PathBuf;
@@ -251,13 +252,92 @@ fn values(center: f64, step: f64, half: i32, min: f64) -> Vec<f64> {
 /// Runs the grid refinement (no files written).
 pub fn search(o: &FitBilinearOptions) -> Result<BilinearSearch> {
     let t0 = Instant::now();
-    if o.file.len() != 1 {
-        return Err(Error::Other(format!(
-            "{}: the reference must be one variant ({} here); pick one with --variant",
-            o.file.source.name,
-            o.file.len()
-        )));
+    check_options(o)?;
+    let reference = reference_frf(&o.file, o.measured.as_ref())?;
+    let (plan, bands) = fit_output::reference_bands(&o.file, o.band_ratio)?;
+    let ob = Band::ALL
+        .iter()
+        .position(|&b| b == o.objective)
+        .expect("a band");
+
+    let mut r = Refinement::new(o);
+    let level0 = (r.grid[0].clone(), r.grid[1].clone());
+    let mut candidates: Vec<Candidate> = Vec::new();
+    let mut best: Option<(Candidate, FrfSet)> = None;
+    let mut sweeps = 0;
+    for level in 0..40 {
+        let sets = r.run(o, level)?;
+        sweeps += 1;
+        let before = best.as_ref().map(|b| b.0.damper);
+        for (damper, s) in sets {
+            let residual = s
+                .as_ref()
+                .map(|s| residuals(&reference, s, &bands))
+                .unwrap_or([f64::NAN; 3]);
+            let c = Candidate {
+                damper,
+                level,
+                residual,
+            };
+            if let Some(s) = s {
+                if residual[ob].is_finite()
+                    && best
+                        .as_ref()
+                        .is_none_or(|b| residual[ob] < b.0.residual[ob])
+                {
+                    best = Some((c.clone(), s));
+                }
+            }
+            candidates.push(c);
+        }
+        let Some((b, _)) = &best else {
+            return Err(Error::Other(
+                "no bilinear candidate could be compared with the reference (all diverged?)".into(),
+            ));
+        };
+        if r.at_fine() && level > 0 && before == Some(b.damper) {
+            break;
+        }
+        r.refine(o, &b.damper);
     }
+    let (best, best_frf) = best.expect("set above");
+    let points = characteristic_points(&plan.car.damper.curve);
+    let sf = static_fit(&points, best.damper.knee);
+    let sf_free = static_fit_free_knee(&points);
+    let static_residual = match &sf {
+        Some(f) if f.damper.c_low >= 0.0 && f.damper.c_high >= 0.0 => {
+            let (_, sets) = run_candidates(&o.file, "bilinear, static fit", f.damper.table(), &[])?;
+            sweeps += 1;
+            sets.into_iter()
+                .next()
+                .flatten()
+                .map(|s| (residuals(&reference, &s, &bands), s))
+        }
+        _ => None,
+    };
+    let variants = 1 + candidates.len() + usize::from(static_residual.is_some());
+    Ok(BilinearSearch {
+        bands,
+        objective: o.objective,
+        best,
+        candidates,
+        level0,
+        reference,
+        best_frf,
+        static_fit: sf,
+        static_fit_free_knee: sf_free,
+        static_residual,
+        points,
+        sweeps,
+        variants,
+        seconds: since(t0),
+    })
+}
+
+/// Refuses a reference of several variants, empty or negative ranges, a knee that is not a
+/// positive velocity, and steps or point counts out of range.
+fn check_options(o: &FitBilinearOptions) -> Result<()> {
+    fit_output::check_one_variant(&o.file)?;
     let check = |flag: &str, (lo, hi): (f64, f64)| -> Result<()> {
         if lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo {
             Ok(())
@@ -293,56 +373,67 @@ pub fn search(o: &FitBilinearOptions) -> Result<BilinearSearch> {
             "--fine-step and --knee-step must be positive".into(),
         ));
     }
-    let reference = reference_frf(&o.file, o.measured.as_ref())?;
-    let plan = o.file.plan(0)?;
-    let whole = plan.spectral.as_ref().map(|s| s.band).ok_or_else(|| {
-        Error::Other(format!(
-            "{}: the sweep file needs a [spectral] table (Welch FRFs of the responses)",
-            o.file.source.name
-        ))
-    })?;
-    let bands = Bands::of_car(&plan.car, whole, o.band_ratio)?;
-    let ob = Band::ALL
-        .iter()
-        .position(|&b| b == o.objective)
-        .expect("a band");
+    Ok(())
+}
 
-    let n = o.coarse_points;
-    let lin = |(lo, hi): (f64, f64)| -> Vec<f64> {
-        (0..n)
-            .map(|i| round(lo + (hi - lo) * i as f64 / (n - 1) as f64))
-            .collect()
-    };
-    let mut step = [
-        (o.c_low.1 - o.c_low.0) / (n - 1) as f64,
-        (o.c_high.1 - o.c_high.0) / (n - 1) as f64,
-        o.knee_range
-            .map(|k| (k.1 - k.0) / (n - 1) as f64)
-            .unwrap_or(0.0),
-    ];
-    let fine = [o.fine_step, o.fine_step, o.knee_step];
-    let mut grid = [
-        lin(o.c_low),
-        lin(o.c_high),
-        o.knee_range.map(lin).unwrap_or_else(|| vec![o.knee]),
-    ];
-    let level0 = (grid[0].clone(), grid[1].clone());
-    let mut candidates: Vec<Candidate> = Vec::new();
-    let mut best: Option<(Candidate, FrfSet)> = None;
-    let mut sweeps = 0;
-    let dims = if o.knee_range.is_some() { 3 } else { 2 };
-    for level in 0..40 {
+/// The residual (dB) of `set` against the reference in each band, in [`Band::ALL`] order.
+fn residuals(reference: &FrfSet, set: &FrfSet, bands: &Bands) -> [f64; 3] {
+    let mut r = [f64::NAN; 3];
+    for (b, band) in Band::ALL.iter().enumerate() {
+        r[b] = frf::residual(reference, set, bands.get(*band)).total;
+    }
+    r
+}
+
+/// The grid of the refinement's current level: c_low, c_high (N s/m) and knee (m/s) values,
+/// their steps and final steps; the knee searched only with a knee range (`dims` 3).
+struct Refinement {
+    grid: [Vec<f64>; 3],
+    step: [f64; 3],
+    fine: [f64; 3],
+    dims: usize,
+}
+
+impl Refinement {
+    /// Level 0: `coarse_points` values over each range.
+    fn new(o: &FitBilinearOptions) -> Self {
+        let n = o.coarse_points;
+        let lin = |(lo, hi): (f64, f64)| -> Vec<f64> {
+            (0..n)
+                .map(|i| round(lo + (hi - lo) * i as f64 / (n - 1) as f64))
+                .collect()
+        };
+        Self {
+            step: [
+                (o.c_low.1 - o.c_low.0) / (n - 1) as f64,
+                (o.c_high.1 - o.c_high.0) / (n - 1) as f64,
+                o.knee_range
+                    .map(|k| (k.1 - k.0) / (n - 1) as f64)
+                    .unwrap_or(0.0),
+            ],
+            fine: [o.fine_step, o.fine_step, o.knee_step],
+            grid: [
+                lin(o.c_low),
+                lin(o.c_high),
+                o.knee_range.map(lin).unwrap_or_else(|| vec![o.knee]),
+            ],
+            dims: if o.knee_range.is_some() { 3 } else { 2 },
+        }
+    }
+
+    /// Runs the level's grid in one sweep: each damper with its FRF set (`None` if diverged).
+    fn run(&self, o: &FitBilinearOptions, level: usize) -> Result<Vec<(Bilinear, Option<FrfSet>)>> {
         let mut axes: Vec<(&str, Vec<f64>)> = vec![
-            ("damper.c_low", grid[0].clone()),
-            ("damper.c_high", grid[1].clone()),
+            ("damper.c_low", self.grid[0].clone()),
+            ("damper.c_high", self.grid[1].clone()),
         ];
-        if dims == 3 {
-            axes.push(("damper.knee_velocity", grid[2].clone()));
+        if self.dims == 3 {
+            axes.push(("damper.knee_velocity", self.grid[2].clone()));
         }
         let first = Bilinear {
-            c_low: grid[0][0],
-            c_high: grid[1][0],
-            knee: grid[2][0],
+            c_low: self.grid[0][0],
+            c_high: self.grid[1][0],
+            knee: self.grid[2][0],
         };
         let (file, sets) = run_candidates(
             &o.file,
@@ -350,48 +441,31 @@ pub fn search(o: &FitBilinearOptions) -> Result<BilinearSearch> {
             first.table(),
             &axes,
         )?;
-        sweeps += 1;
-        let before = best.as_ref().map(|b| b.0.damper);
-        for (i, s) in sets.into_iter().enumerate() {
-            let p = file.parameters(i);
-            let damper = Bilinear {
-                c_low: p[0],
-                c_high: p[1],
-                knee: if dims == 3 { p[2] } else { o.knee },
-            };
-            let mut residual = [f64::NAN; 3];
-            if let Some(s) = &s {
-                for (b, band) in Band::ALL.iter().enumerate() {
-                    residual[b] = frf::residual(&reference, s, bands.get(*band)).total;
-                }
-            }
-            let c = Candidate {
-                damper,
-                level,
-                residual,
-            };
-            if let Some(s) = s {
-                if residual[ob].is_finite()
-                    && best
-                        .as_ref()
-                        .is_none_or(|b| residual[ob] < b.0.residual[ob])
-                {
-                    best = Some((c.clone(), s));
-                }
-            }
-            candidates.push(c);
-        }
-        let Some((b, _)) = &best else {
-            return Err(Error::Other(
-                "no bilinear candidate could be compared with the reference (all diverged?)".into(),
-            ));
-        };
-        let at_fine = (0..dims).all(|d| step[d] <= fine[d] + 1e-12);
-        if at_fine && level > 0 && before == Some(b.damper) {
-            break;
-        }
-        let centre = [b.damper.c_low, b.damper.c_high, b.damper.knee];
-        for d in 0..dims {
+        Ok(sets
+            .into_iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let p = file.parameters(i);
+                let damper = Bilinear {
+                    c_low: p[0],
+                    c_high: p[1],
+                    knee: if self.dims == 3 { p[2] } else { o.knee },
+                };
+                (damper, s)
+            })
+            .collect())
+    }
+
+    /// Whether every searched dimension is at its final step.
+    fn at_fine(&self) -> bool {
+        (0..self.dims).all(|d| self.step[d] <= self.fine[d] + 1e-12)
+    }
+
+    /// The next level: half the step (at least the final one) about the best damper so far.
+    fn refine(&mut self, o: &FitBilinearOptions, best: &Bilinear) {
+        let centre = [best.c_low, best.c_high, best.knee];
+        let (step, fine) = (&mut self.step, &self.fine);
+        for d in 0..self.dims {
             let half = if step[d] <= fine[d] + 1e-12 { 1 } else { 2 };
             step[d] = (step[d] / 2.0).max(fine[d]);
             // At the fine step the grid snaps to multiples of it (round reported values).
@@ -400,47 +474,12 @@ pub fn search(o: &FitBilinearOptions) -> Result<BilinearSearch> {
             } else {
                 centre[d]
             };
-            grid[d] = values(c, step[d], half, if d == 2 { fine[2] } else { 0.0 });
+            self.grid[d] = values(c, step[d], half, if d == 2 { fine[2] } else { 0.0 });
         }
-        if dims == 2 {
-            grid[2] = vec![o.knee];
+        if self.dims == 2 {
+            self.grid[2] = vec![o.knee];
         }
     }
-    let (best, best_frf) = best.expect("set above");
-    let points = characteristic_points(&plan.car.damper.curve);
-    let sf = static_fit(&points, best.damper.knee);
-    let sf_free = static_fit_free_knee(&points);
-    let static_residual = match &sf {
-        Some(f) if f.damper.c_low >= 0.0 && f.damper.c_high >= 0.0 => {
-            let (_, sets) = run_candidates(&o.file, "bilinear, static fit", f.damper.table(), &[])?;
-            sweeps += 1;
-            sets.into_iter().next().flatten().map(|s| {
-                let mut r = [f64::NAN; 3];
-                for (b, band) in Band::ALL.iter().enumerate() {
-                    r[b] = frf::residual(&reference, &s, bands.get(*band)).total;
-                }
-                (r, s)
-            })
-        }
-        _ => None,
-    };
-    let variants = 1 + candidates.len() + usize::from(static_residual.is_some());
-    Ok(BilinearSearch {
-        bands,
-        objective: o.objective,
-        best,
-        candidates,
-        level0,
-        reference,
-        best_frf,
-        static_fit: sf,
-        static_fit_free_knee: sf_free,
-        static_residual,
-        points,
-        sweeps,
-        variants,
-        seconds: since(t0),
-    })
 }
 
 /// Runs the search and writes its directory.
@@ -450,8 +489,31 @@ pub fn run(o: &FitBilinearOptions) -> Result<BilinearSearch> {
     Ok(s)
 }
 
+/// Writes the search's directory: candidates, the dampers table, the level-0 residual map,
+/// figures and `fit.json`.
 fn write(o: &FitBilinearOptions, s: &BilinearSearch) -> Result<()> {
     let mut d = StudyDir::create(&o.out, &o.formats)?;
+    write_candidates(&mut d, s)?;
+    d.table(dampers_table(s));
+    if o.knee_range.is_none() {
+        write_level0_map(&mut d, s)?;
+    }
+    plot_fig13(&mut d, s)?;
+    if !s.points.is_empty() {
+        plot_characteristics(&mut d, s)?;
+    }
+    let summary = summary_json(s);
+    d.json("fit.json", &summary)?;
+    d.finish(
+        "fit-bilinear",
+        "Bilinear damper fit (paper Sec. 7.4, Figs. 12-13)",
+        summary,
+    )?;
+    Ok(())
+}
+
+/// `candidates.csv`: every damper run, its level and residual per band.
+fn write_candidates(d: &mut StudyDir, s: &BilinearSearch) -> Result<()> {
     let mut header: Vec<String> = ["c_low", "c_high", "knee_velocity", "level"]
         .map(String::from)
         .to_vec();
@@ -471,7 +533,11 @@ fn write(o: &FitBilinearOptions, s: &BilinearSearch) -> Result<()> {
             row.extend(c.residual);
             row
         }),
-    )?;
+    )
+}
+
+/// The FRF fit and the static fits with their residuals per band.
+fn dampers_table(s: &BilinearSearch) -> Table {
     let b = &s.best;
     let mut t = Table::new(
         format!(
@@ -524,9 +590,12 @@ fn write(o: &FitBilinearOptions, s: &BilinearSearch) -> Result<()> {
             "-".into(),
         ]);
     }
-    d.table(t);
+    t
+}
 
-    // Level-0 residual map.
+/// `level0_residual.npy` and `residual_map`: the objective's residual over the level-0 grid
+/// (c_low across, c_high up), NaN where not run.
+fn write_level0_map(d: &mut StudyDir, s: &BilinearSearch) -> Result<()> {
     let (xs, ys) = &s.level0;
     let mut z = vec![f64::NAN; xs.len() * ys.len()];
     let ob = Band::ALL
@@ -534,9 +603,6 @@ fn write(o: &FitBilinearOptions, s: &BilinearSearch) -> Result<()> {
         .position(|&x| x == s.objective)
         .unwrap_or(2);
     for c in s.candidates.iter().filter(|c| c.level == 0) {
-        if (c.damper.knee - s.best.damper.knee).abs() > 1e-9 && o.knee_range.is_some() {
-            continue;
-        }
         if let (Some(i), Some(j)) = (
             xs.iter().position(|&x| x == c.damper.c_low),
             ys.iter().position(|&y| y == c.damper.c_high),
@@ -544,117 +610,116 @@ fn write(o: &FitBilinearOptions, s: &BilinearSearch) -> Result<()> {
             z[j * xs.len() + i] = c.residual[ob];
         }
     }
-    if o.knee_range.is_none() {
-        d.npy("level0_residual.npy", &[ys.len(), xs.len()], &z)?;
-        d.plot("residual_map", |out| {
-            plot::heatmap(
-                out,
-                &HeatMap {
-                    title: format!(
-                        "Bilinear damper: residual over the {}",
-                        s.objective.describe()
-                    ),
-                    x: xs.clone(),
-                    y: ys.clone(),
-                    z: z.clone(),
-                    x_label: crate::run::names::axis_label("damper.c_low"),
-                    y_label: crate::run::names::axis_label("damper.c_high"),
-                    z_label: "Residual [dB]".into(),
-                    log_x: false,
-                    log_y: false,
-                    log_z: true,
-                    outlines: vec![],
-                },
-            )
-        })?;
-    }
-    // Fig. 13 in kind, per response.
+    d.npy("level0_residual.npy", &[ys.len(), xs.len()], &z)?;
+    d.plot("residual_map", |out| {
+        plot::heatmap(
+            out,
+            &HeatMap {
+                title: format!(
+                    "Bilinear damper: residual over the {}",
+                    s.objective.describe()
+                ),
+                x: xs.clone(),
+                y: ys.clone(),
+                z: z.clone(),
+                x_label: crate::run::names::axis_label("damper.c_low"),
+                y_label: crate::run::names::axis_label("damper.c_high"),
+                z_label: "Residual [dB]".into(),
+                log_x: false,
+                log_y: false,
+                log_z: true,
+                outlines: vec![],
+            },
+        )
+    })
+}
+
+/// Fig. 13 in kind, per response: the reference, the FRF fit and the static fit.
+fn plot_fig13(d: &mut StudyDir, s: &BilinearSearch) -> Result<()> {
+    let b = &s.best;
     for (k, resp) in s.reference.responses.iter().enumerate() {
-        let mut series = vec![Series::new(
-            s.reference.label.clone(),
-            s.reference.freqs.clone(),
-            s.reference.gain[k].clone(),
-        )];
-        let mut add = |set: &FrfSet, label: String, style: LineStyle| {
-            if let Some(kc) = set.index(*resp) {
-                series
-                    .push(Series::new(label, set.freqs.clone(), set.gain[kc].clone()).style(style));
-            }
-        };
-        add(
+        let mut series = vec![fit_output::reference_series(&s.reference, k)];
+        series.extend(fit_output::fitted_series(
             &s.best_frf,
+            *resp,
             format!(
                 "bilinear {} / {} N s/m (FRF fit)",
                 fmt(b.damper.c_low),
                 fmt(b.damper.c_high)
             ),
             LineStyle::Dashed,
-        );
+        ));
         if let (Some((_, set)), Some(f)) = (&s.static_residual, &s.static_fit) {
-            add(
+            series.extend(fit_output::fitted_series(
                 set,
+                *resp,
                 format!(
                     "bilinear {} / {} N s/m (static fit)",
                     fmt(f.damper.c_low),
                     fmt(f.damper.c_high)
                 ),
                 LineStyle::Solid,
-            );
-        }
-        d.plot(&format!("fig13_{}", resp.name()), |out| {
-            plot::bode(
-                out,
-                &BodePlot::frf(
-                    format!("Nonlinear vs bilinear damper: {}", resp.name()),
-                    format!("|H| [{}]", resp.frf_unit()),
-                    series,
-                ),
-            )
-        })?;
-    }
-    // Force-velocity characteristics.
-    if !s.points.is_empty() {
-        let vmax = s.points.iter().map(|p| p.0.abs()).fold(0.0, f64::max);
-        let v: Vec<f64> = (0..=200)
-            .map(|i| -vmax + 2.0 * vmax * i as f64 / 200.0)
-            .collect();
-        let mut series = vec![XySeries::new(
-            "reference static characteristic",
-            s.points.iter().map(|p| p.0).collect(),
-            s.points.iter().map(|p| p.1).collect(),
-        )];
-        series.push(
-            XySeries::new(
-                "bilinear, FRF fit",
-                v.clone(),
-                v.iter().map(|&x| b.damper.force(x)).collect(),
-            )
-            .style(LineStyle::Dashed),
-        );
-        if let Some(f) = &s.static_fit {
-            series.push(XySeries::new(
-                "bilinear, static fit",
-                v.clone(),
-                v.iter().map(|&x| f.damper.force(x)).collect(),
             ));
         }
-        d.plot("characteristics", |out| {
-            plot::lines(
-                out,
-                &LinePlot {
-                    title: "Damper force against compression velocity".into(),
-                    x_label: "Compression velocity [m/s]".into(),
-                    y_label: "Force [N] (resisting compression positive)".into(),
-                    series,
-                    log_x: false,
-                    log_y: false,
-                    bands: vec![],
-                },
-            )
-        })?;
+        fit_output::plot_fit(
+            d,
+            &format!("fig13_{}", resp.name()),
+            "Nonlinear vs bilinear damper",
+            *resp,
+            series,
+        )?;
     }
+    Ok(())
+}
+
+/// `characteristics`: force against velocity of the reference's table and the fits.
+fn plot_characteristics(d: &mut StudyDir, s: &BilinearSearch) -> Result<()> {
+    let b = &s.best;
+    let vmax = s.points.iter().map(|p| p.0.abs()).fold(0.0, f64::max);
+    let v: Vec<f64> = (0..=200)
+        .map(|i| -vmax + 2.0 * vmax * i as f64 / 200.0)
+        .collect();
+    let mut series = vec![XySeries::new(
+        "reference static characteristic",
+        s.points.iter().map(|p| p.0).collect(),
+        s.points.iter().map(|p| p.1).collect(),
+    )];
+    series.push(
+        XySeries::new(
+            "bilinear, FRF fit",
+            v.clone(),
+            v.iter().map(|&x| b.damper.force(x)).collect(),
+        )
+        .style(LineStyle::Dashed),
+    );
+    if let Some(f) = &s.static_fit {
+        series.push(XySeries::new(
+            "bilinear, static fit",
+            v.clone(),
+            v.iter().map(|&x| f.damper.force(x)).collect(),
+        ));
+    }
+    d.plot("characteristics", |out| {
+        plot::lines(
+            out,
+            &LinePlot {
+                title: "Damper force against compression velocity".into(),
+                x_label: "Compression velocity [m/s]".into(),
+                y_label: "Force [N] (resisting compression positive)".into(),
+                series,
+                log_x: false,
+                log_y: false,
+                bands: vec![],
+            },
+        )
+    })
+}
+
+/// `fit.json` and the manifest's summary.
+fn summary_json(s: &BilinearSearch) -> serde_json::Value {
+    let b = &s.best;
     let damper_json = |x: &Bilinear| json!({"c_low_n_s_per_m": x.c_low, "c_high_n_s_per_m": x.c_high, "knee_velocity_m_per_s": x.knee});
-    let summary = json!({
+    json!({
         "reference": s.reference.label,
         "responses": s.reference.responses.iter().map(|r: &Response| r.name()).collect::<Vec<_>>(),
         "objective_band": s.objective.name(),
@@ -669,12 +734,5 @@ fn write(o: &FitBilinearOptions, s: &BilinearSearch) -> Result<()> {
         "sweeps": s.sweeps,
         "variants_simulated": s.variants,
         "seconds": s.seconds,
-    });
-    d.json("fit.json", &summary)?;
-    d.finish(
-        "fit-bilinear",
-        "Bilinear damper fit (paper Sec. 7.4, Figs. 12-13)",
-        summary,
-    )?;
-    Ok(())
+    })
 }

@@ -9,12 +9,13 @@
 //! exactly the reference's vehicle, spring, tire, excitation and Welch estimator. Residuals
 //! and bands are defined in [`super::frf`].
 
+use super::fit_output;
 use super::frf::{self, argmin, Band, Bands, FrfSet};
 use super::output::{StudyDir, Table};
 use super::{axis_values, fmt, since};
 use crate::error::{Error, Result};
 use crate::model::Response;
-use crate::plot::{self, BodePlot, Format, LinePlot, LineStyle, Series, XySeries};
+use crate::plot::{self, Format, LinePlot, LineStyle, XySeries};
 use crate::sweep::spec::SpectralSpec;
 use crate::sweep::SweepFile;
 use serde_json::json;
@@ -313,29 +314,10 @@ fn best(cands: &[Candidate], b: usize) -> Option<&Candidate> {
 /// Runs the fit and writes its directory.
 pub fn run(o: &FitLinearOptions) -> Result<FitLinearReport> {
     let t0 = Instant::now();
-    if o.file.len() != 1 {
-        return Err(Error::Other(format!(
-            "{}: the reference must be one variant ({} here); pick one with --variant",
-            o.file.source.name,
-            o.file.len()
-        )));
-    }
-    if !(o.fine_step > 0.0 && o.fine_step < o.coarse.step) {
-        return Err(Error::Other(format!(
-            "--fine-step must be positive and below the coarse step {} N s/m (got {})",
-            o.coarse.step, o.fine_step
-        )));
-    }
+    check_options(o)?;
     let coarse_values = o.coarse.values("--coarse")?;
     let reference = reference_frf(&o.file, o.measured.as_ref())?;
-    let plan = o.file.plan(0)?;
-    let whole = plan.spectral.as_ref().map(|s| s.band).ok_or_else(|| {
-        Error::Other(format!(
-            "{}: the sweep file needs a [spectral] table (Welch FRFs of the responses)",
-            o.file.source.name
-        ))
-    })?;
-    let bands = Bands::of_car(&plan.car, whole, o.band_ratio)?;
+    let (_, bands) = fit_output::reference_bands(&o.file, o.band_ratio)?;
 
     let (_, coarse_sets) = run_candidates(
         &o.file,
@@ -343,75 +325,20 @@ pub fn run(o: &FitLinearOptions) -> Result<FitLinearReport> {
         linear_damper(coarse_values[0]),
         &[("damper.coefficient", coarse_values.clone())],
     )?;
-    let mut candidates = evaluate(&reference, &bands, &coarse_values, &coarse_sets, false);
-    let mut coarse_values = coarse_values;
-    let mut coarse_sets = coarse_sets;
-    // A band whose optimum sits on an end of the grid: extend the grid that way, 5 coarse
-    // steps per batch, until every optimum is interior (at most 10 batches).
-    let mut extended = Vec::new();
-    for _ in 0..10 {
-        let lo = coarse_values[0];
-        let hi = coarse_values[coarse_values.len() - 1];
-        let mut up = false;
-        let mut down = false;
-        for b in 0..3 {
-            if let Some(c) = best(&candidates, b) {
-                up |= c.coefficient == hi;
-                down |= c.coefficient == lo && lo - o.coarse.step >= 0.0;
-            }
-        }
-        if !up && !down {
-            break;
-        }
-        let mut more = Vec::new();
-        for k in 1..=5 {
-            if up {
-                more.push(round(hi + k as f64 * o.coarse.step));
-            }
-            if down && lo - k as f64 * o.coarse.step >= 0.0 {
-                more.push(round(lo - k as f64 * o.coarse.step));
-            }
-        }
-        more.sort_by(f64::total_cmp);
-        let (_, sets) = run_candidates(
-            &o.file,
-            "linear, coarse grid extension",
-            linear_damper(more[0]),
-            &[("damper.coefficient", more.clone())],
-        )?;
-        candidates.extend(evaluate(&reference, &bands, &more, &sets, false));
-        extended.extend(more.iter().copied());
-        coarse_values.extend(more);
-        coarse_sets.extend(sets);
-        // Keep the coarse list sorted, its sets and candidates alongside.
-        let mut order: Vec<usize> = (0..coarse_values.len()).collect();
-        order.sort_by(|&a, &b| coarse_values[a].total_cmp(&coarse_values[b]));
-        coarse_values = order.iter().map(|&i| coarse_values[i]).collect();
-        coarse_sets = order.iter().map(|&i| coarse_sets[i].clone()).collect();
-        candidates = order.iter().map(|&i| candidates[i].clone()).collect();
-    }
+    let mut coarse = Coarse {
+        candidates: evaluate(&reference, &bands, &coarse_values, &coarse_sets, false),
+        values: coarse_values,
+        sets: coarse_sets,
+    };
+    let mut extended = extend_coarse(o, &reference, &bands, &mut coarse)?;
+    let Coarse {
+        values: coarse_values,
+        sets: coarse_sets,
+        mut candidates,
+    } = coarse;
 
     // Fine grid: one coarse step either side of each band's coarse optimum, all in one sweep.
-    let mut fine_values: Vec<f64> = Vec::new();
-    for b in 0..3 {
-        if let Some(c) = best(&candidates, b) {
-            let lo = (c.coefficient - o.coarse.step).max(0.0);
-            let hi = c.coefficient + o.coarse.step;
-            let mut v = lo;
-            while v <= hi + 1e-9 {
-                fine_values.push(round(v));
-                v += o.fine_step;
-            }
-        }
-    }
-    if fine_values.is_empty() {
-        return Err(Error::Other(
-            "no coarse candidate could be compared with the reference (all diverged, or the bands hold no frequency)".into(),
-        ));
-    }
-    fine_values.sort_by(f64::total_cmp);
-    fine_values.dedup();
-    fine_values.retain(|v| !coarse_values.contains(v));
+    let fine_values = fine_values(o, &candidates, &coarse_values)?;
     let fine_sets = if fine_values.is_empty() {
         vec![]
     } else {
@@ -425,26 +352,7 @@ pub fn run(o: &FitLinearOptions) -> Result<FitLinearReport> {
     };
     candidates.extend(evaluate(&reference, &bands, &fine_values, &fine_sets, true));
 
-    let mut fits = Vec::new();
-    for (b, band) in Band::ALL.iter().enumerate() {
-        let coarse_best = best(&candidates[..coarse_values.len()], b)
-            .map(|c| c.coefficient)
-            .unwrap_or(f64::NAN);
-        let c = best(&candidates, b).ok_or_else(|| {
-            Error::Other(format!(
-                "no candidate could be compared in the {}",
-                band.describe()
-            ))
-        })?;
-        fits.push(BandFit {
-            band: *band,
-            range: bands.get(*band),
-            coarse_best,
-            coefficient: c.coefficient,
-            residual: c.residual[b],
-            per_response: c.per_response[b].clone(),
-        });
-    }
+    let fits = band_fits(&candidates, coarse_values.len(), &bands)?;
     let single = (fits[0].coefficient - fits[1].coefficient).abs() <= o.coarse.step;
 
     // FRF sets of the three optima, for the figures.
@@ -480,6 +388,140 @@ pub fn run(o: &FitLinearOptions) -> Result<FitLinearReport> {
     })
 }
 
+/// Refuses a reference of several variants and a fine step not below the coarse one.
+fn check_options(o: &FitLinearOptions) -> Result<()> {
+    fit_output::check_one_variant(&o.file)?;
+    if !(o.fine_step > 0.0 && o.fine_step < o.coarse.step) {
+        return Err(Error::Other(format!(
+            "--fine-step must be positive and below the coarse step {} N s/m (got {})",
+            o.coarse.step, o.fine_step
+        )));
+    }
+    Ok(())
+}
+
+/// The coarse grid's coefficients (N s/m), sorted, with their FRF sets and candidates.
+struct Coarse {
+    values: Vec<f64>,
+    sets: Vec<Option<FrfSet>>,
+    candidates: Vec<Candidate>,
+}
+
+/// A band whose optimum sits on an end of the grid: extends the grid that way, 5 coarse steps
+/// per batch, until every optimum is interior (at most 10 batches). Returns the values added.
+fn extend_coarse(
+    o: &FitLinearOptions,
+    reference: &FrfSet,
+    bands: &Bands,
+    coarse: &mut Coarse,
+) -> Result<Vec<f64>> {
+    let mut extended = Vec::new();
+    for _ in 0..10 {
+        let lo = coarse.values[0];
+        let hi = coarse.values[coarse.values.len() - 1];
+        let mut up = false;
+        let mut down = false;
+        for b in 0..3 {
+            if let Some(c) = best(&coarse.candidates, b) {
+                up |= c.coefficient == hi;
+                down |= c.coefficient == lo && lo - o.coarse.step >= 0.0;
+            }
+        }
+        if !up && !down {
+            break;
+        }
+        let mut more = Vec::new();
+        for k in 1..=5 {
+            if up {
+                more.push(round(hi + k as f64 * o.coarse.step));
+            }
+            if down && lo - k as f64 * o.coarse.step >= 0.0 {
+                more.push(round(lo - k as f64 * o.coarse.step));
+            }
+        }
+        more.sort_by(f64::total_cmp);
+        let (_, sets) = run_candidates(
+            &o.file,
+            "linear, coarse grid extension",
+            linear_damper(more[0]),
+            &[("damper.coefficient", more.clone())],
+        )?;
+        coarse
+            .candidates
+            .extend(evaluate(reference, bands, &more, &sets, false));
+        extended.extend(more.iter().copied());
+        coarse.values.extend(more);
+        coarse.sets.extend(sets);
+        // Keep the coarse list sorted, its sets and candidates alongside.
+        let mut order: Vec<usize> = (0..coarse.values.len()).collect();
+        order.sort_by(|&a, &b| coarse.values[a].total_cmp(&coarse.values[b]));
+        coarse.values = order.iter().map(|&i| coarse.values[i]).collect();
+        coarse.sets = order.iter().map(|&i| coarse.sets[i].clone()).collect();
+        coarse.candidates = order
+            .iter()
+            .map(|&i| coarse.candidates[i].clone())
+            .collect();
+    }
+    Ok(extended)
+}
+
+/// The fine grid: one coarse step either side of each band's coarse optimum in fine steps,
+/// sorted, without the coarse values already run.
+fn fine_values(
+    o: &FitLinearOptions,
+    candidates: &[Candidate],
+    coarse_values: &[f64],
+) -> Result<Vec<f64>> {
+    let mut fine_values: Vec<f64> = Vec::new();
+    for b in 0..3 {
+        if let Some(c) = best(candidates, b) {
+            let lo = (c.coefficient - o.coarse.step).max(0.0);
+            let hi = c.coefficient + o.coarse.step;
+            let mut v = lo;
+            while v <= hi + 1e-9 {
+                fine_values.push(round(v));
+                v += o.fine_step;
+            }
+        }
+    }
+    if fine_values.is_empty() {
+        return Err(Error::Other(
+            "no coarse candidate could be compared with the reference (all diverged, or the bands hold no frequency)".into(),
+        ));
+    }
+    fine_values.sort_by(f64::total_cmp);
+    fine_values.dedup();
+    fine_values.retain(|v| !coarse_values.contains(v));
+    Ok(fine_values)
+}
+
+/// The best coefficient of each band over every candidate, and over the first `n_coarse`
+/// (the coarse grid).
+fn band_fits(candidates: &[Candidate], n_coarse: usize, bands: &Bands) -> Result<Vec<BandFit>> {
+    let mut fits = Vec::new();
+    for (b, band) in Band::ALL.iter().enumerate() {
+        let coarse_best = best(&candidates[..n_coarse], b)
+            .map(|c| c.coefficient)
+            .unwrap_or(f64::NAN);
+        let c = best(candidates, b).ok_or_else(|| {
+            Error::Other(format!(
+                "no candidate could be compared in the {}",
+                band.describe()
+            ))
+        })?;
+        fits.push(BandFit {
+            band: *band,
+            range: bands.get(*band),
+            coarse_best,
+            coefficient: c.coefficient,
+            residual: c.residual[b],
+            per_response: c.per_response[b].clone(),
+        });
+    }
+    Ok(fits)
+}
+
+/// Writes the fit's directory: candidates, reference FRF, tables, figures and `fit.json`.
 fn write(
     o: &FitLinearOptions,
     reference: &FrfSet,
@@ -488,17 +530,57 @@ fn write(
 ) -> Result<()> {
     let mut d = StudyDir::create(&o.out, &o.formats)?;
     let names: Vec<&str> = r.responses.iter().map(|x| x.name()).collect();
+    let mut sorted = r.candidates.clone();
+    sorted.sort_by(|a, b| a.coefficient.total_cmp(&b.coefficient));
+    write_candidates(&mut d, &sorted, &names)?;
+    write_reference(&mut d, reference, &names)?;
+    d.table(fits_table(r));
+    d.table(cross_table(r));
+    d.table(per_response_table(r, &names));
+    plot_residuals(&mut d, &sorted)?;
+    // Fig. 11 in kind: the reference and the two resonance optima, per response.
+    for (k, resp) in r.responses.iter().enumerate() {
+        let mut series = vec![fit_output::reference_series(reference, k)];
+        for (f, s) in r.fits.iter().zip(best_sets).take(2) {
+            let label = format!(
+                "linear c = {} N s/m (best, {})",
+                fmt(f.coefficient),
+                f.band.describe()
+            );
+            series.extend(
+                s.as_ref()
+                    .and_then(|s| fit_output::fitted_series(s, *resp, label, LineStyle::Dashed)),
+            );
+        }
+        fit_output::plot_fit(
+            &mut d,
+            &format!("fig11_{}", resp.name()),
+            "Nonlinear vs best linear dampers",
+            *resp,
+            series,
+        )?;
+    }
+    let summary = summary_json(o, reference, r, &names);
+    d.json("fit.json", &summary)?;
+    d.finish(
+        "fit-linear",
+        "Linear damper fit (paper Sec. 7.4, Fig. 11)",
+        summary,
+    )?;
+    Ok(())
+}
+
+/// `candidates.csv`: every coefficient run, its residual per band and per band and response.
+fn write_candidates(d: &mut StudyDir, sorted: &[Candidate], names: &[&str]) -> Result<()> {
     let mut header = vec!["coefficient".to_string(), "fine".to_string()];
     for b in Band::ALL {
         header.push(format!("residual_{}_db", b.name()));
     }
     for b in Band::ALL {
-        for n in &names {
+        for n in names {
             header.push(format!("residual_{}_{n}_db", b.name()));
         }
     }
-    let mut sorted = r.candidates.clone();
-    sorted.sort_by(|a, b| a.coefficient.total_cmp(&b.coefficient));
     d.csv(
         "candidates.csv",
         &header,
@@ -510,8 +592,11 @@ fn write(
             }
             row
         }),
-    )?;
-    // Reference FRF, for re-plotting.
+    )
+}
+
+/// `reference_frf.csv`: the reference gains, for re-plotting.
+fn write_reference(d: &mut StudyDir, reference: &FrfSet, names: &[&str]) -> Result<()> {
     let mut rh = vec!["frequency".to_string()];
     rh.extend(names.iter().map(|n| format!("gain_{n}")));
     d.csv(
@@ -522,8 +607,11 @@ fn write(
             row.extend(reference.gain.iter().map(|g| g[j]));
             row
         }),
-    )?;
+    )
+}
 
+/// The best coefficient per band.
+fn fits_table(r: &FitLinearReport) -> Table {
     let mut t = Table::new(
         "Best linear damping coefficient per band (residual: RMS dB gain difference, summed over the responses)",
         &["band", "range [Hz]", "coarse best [N s/m]", "best [N s/m]", "residual [dB]"],
@@ -537,7 +625,11 @@ fn write(
             fmt(f.residual),
         ]);
     }
-    d.table(t);
+    t
+}
+
+/// Each band's best coefficient's residual in every band.
+fn cross_table(r: &FitLinearReport) -> Table {
     let mut cross = Table::new(
         "Residual [dB] of each band's best coefficient in every band",
         &[
@@ -562,19 +654,25 @@ fn write(
             fmt(c.residual[2]),
         ]);
     }
-    d.table(cross);
+    cross
+}
+
+/// Each band's best coefficient's residual per response, in its band.
+fn per_response_table(r: &FitLinearReport, names: &[&str]) -> Table {
     let mut per = Table::new(
         "Residual [dB] per response at each band's best coefficient, in its band",
-        &[&["band"][..], &names[..]].concat(),
+        &[&["band"][..], names].concat(),
     );
     for f in &r.fits {
         let mut row = vec![f.band.name().to_string()];
         row.extend(f.per_response.iter().map(|&v| fmt(v)));
         per.row(row);
     }
-    d.table(per);
+    per
+}
 
-    // Residual against coefficient, one curve per band.
+/// `residuals`: residual against coefficient, one curve per band.
+fn plot_residuals(d: &mut StudyDir, sorted: &[Candidate]) -> Result<()> {
     let series: Vec<XySeries> = Band::ALL
         .iter()
         .enumerate()
@@ -599,43 +697,16 @@ fn write(
                 bands: vec![],
             },
         )
-    })?;
-    // Fig. 11 in kind: the reference and the two resonance optima, per response.
-    for (k, resp) in r.responses.iter().enumerate() {
-        let mut series = vec![Series::new(
-            reference.label.clone(),
-            reference.freqs.clone(),
-            reference.gain[k].clone(),
-        )];
-        for (f, s) in r.fits.iter().zip(best_sets).take(2) {
-            if let Some(s) = s {
-                if let Some(kc) = s.index(*resp) {
-                    series.push(
-                        Series::new(
-                            format!(
-                                "linear c = {} N s/m (best, {})",
-                                fmt(f.coefficient),
-                                f.band.describe()
-                            ),
-                            s.freqs.clone(),
-                            s.gain[kc].clone(),
-                        )
-                        .style(LineStyle::Dashed),
-                    );
-                }
-            }
-        }
-        d.plot(&format!("fig11_{}", resp.name()), |out| {
-            plot::bode(
-                out,
-                &BodePlot::frf(
-                    format!("Nonlinear vs best linear dampers: {}", resp.name()),
-                    format!("|H| [{}]", resp.frf_unit()),
-                    series,
-                ),
-            )
-        })?;
-    }
+    })
+}
+
+/// `fit.json` and the manifest's summary.
+fn summary_json(
+    o: &FitLinearOptions,
+    reference: &FrfSet,
+    r: &FitLinearReport,
+    names: &[&str],
+) -> serde_json::Value {
     let fits: Vec<_> = r
         .fits
         .iter()
@@ -650,7 +721,7 @@ fn write(
             })
         })
         .collect();
-    let summary = json!({
+    json!({
         "reference": reference.label,
         "responses": names,
         "body_natural_frequency_hz": r.bands.body_hz,
@@ -666,14 +737,7 @@ fn write(
         "verdict": verdict(r),
         "variants_simulated": r.variants,
         "seconds": r.seconds,
-    });
-    d.json("fit.json", &summary)?;
-    d.finish(
-        "fit-linear",
-        "Linear damper fit (paper Sec. 7.4, Fig. 11)",
-        summary,
-    )?;
-    Ok(())
+    })
 }
 
 /// One sentence on whether one coefficient can match both resonances.

@@ -21,6 +21,7 @@ pub mod cli;
 pub mod eusama;
 pub mod fit_bilinear;
 pub mod fit_linear;
+mod fit_output;
 pub mod frf;
 pub mod grid;
 pub mod iso2631;
