@@ -256,6 +256,75 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
     }
     let formats = super::parse_formats(&o.formats)?;
     let stems = check_file_names(&o.output_columns)?;
+    let (samples, opts, spectra) = read_spectra(o)?;
+    check_spectra(&spectra, o)?;
+    let frfs = spectra.frfs();
+    let f = frfs[0].freqs.clone();
+    let c = Columns::of(o, &stems, &frfs, &opts, spectra.n_segments);
+
+    // the arrays, the CSV, two figures per format, the manifest
+    let to_write = c.data.len() + 2 + 2 * formats.len();
+    stage_counting(
+        &format!("writing {}", o.out.display()),
+        Unit::Count("files"),
+        to_write as u64,
+    );
+    prepare_dir(&o.out, o.overwrite)?;
+    let mut files = write_data(o, &c)?;
+    let mut notes = Vec::new();
+    let skipped = |what: &str, n: usize| {
+        format!(
+            "{what} figure skipped: {n} drawable point(s) at positive frequencies (there are {} \
+             bins, segment length {}, nfft {}); the data files are complete",
+            f.len(),
+            opts.nperseg,
+            opts.nfft
+        )
+    };
+    if let Some(line) = plot::skipped(&formats) {
+        notes.push(line);
+    } else if !formats.is_empty() {
+        let out = |stem: &str| Output::new(o.out.join(stem)).formats(&formats);
+        if c.bode_points >= 2 {
+            let written = plot::bode(out("bode"), &bode_plot(o, c.bode))?;
+            files.extend(written.iter().map(|p| file_name(p)));
+            stepped(written.len() as u64);
+        } else {
+            notes.push(skipped("Bode", c.bode_points));
+        }
+        if c.coh_points >= 2 {
+            let written = plot::lines(out("coherence"), &coherence_plot(o, c.coh))?;
+            files.extend(written.iter().map(|p| file_name(p)));
+            stepped(written.len() as u64);
+        } else {
+            notes.push(skipped("coherence", c.coh_points));
+        }
+    }
+    let manifest = manifest_json(
+        o,
+        samples,
+        &opts,
+        spectra.n_segments,
+        &c.arrays,
+        &notes,
+        &files,
+    );
+    let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Other(e.to_string()))?;
+    write_string(&o.out.join("manifest.json"), &text)?;
+    files.push("manifest.json".into());
+    stepped(1);
+    Ok(Estimate {
+        frfs,
+        options: opts,
+        h1_random_error: c.h1_random_error,
+        notes,
+        files,
+    })
+}
+
+/// Reads the input and estimates the cross spectra of every output column against the input
+/// column; returns the samples per column, the resolved options and the spectra.
+fn read_spectra(o: &EstimateOptions) -> Result<(usize, WelchOptions, CrossSpectra)> {
     let size = std::fs::metadata(&o.input).map_or(0, |m| m.len());
     stage_counting(
         &format!("reading {}", file_name(&o.input)),
@@ -292,137 +361,153 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
         opts.n_segments(x.len()) as u64,
     );
     let spectra = cross_spectra_counted(x, &ys, &opts, || stepped(1))?;
-    check_spectra(&spectra, o)?;
-    let frfs = spectra.frfs();
-    let f = frfs[0].freqs.clone();
+    Ok((x.len(), opts, spectra))
+}
 
-    let mut notes = Vec::new();
-    let mut bode = Vec::new();
-    let mut coh = Vec::new();
-    let mut arrays = vec![json!({"file": "frequency.npy", "unit": "Hz"})];
-    let mut data: Vec<(String, Vec<f64>)> = vec![("frequency.npy".into(), f.clone())];
-    let mut header = vec!["frequency".to_string()];
-    let mut cols = vec![f.clone()];
-    let (mut bode_points, mut coh_points) = (0, 0);
-    let mut h1_random_error = Vec::new();
-    for ((name, stem), frf) in o.output_columns.iter().zip(&stems).zip(&frfs) {
-        let g1 = frf.gain();
-        let p1 = frf.phase();
-        let g2: Vec<f64> = frf.h2.iter().map(|h| h.norm()).collect();
-        let n_d = random_error::effective_averages(&opts, spectra.n_segments);
-        let eps: Vec<f64> = frf
-            .coherence
-            .iter()
-            .map(|&c| random_error::h1_random_error(c, n_d))
-            .collect();
-        for (q, v, unit) in [
-            ("h1_gain", &g1, "output unit / input unit"),
-            ("h1_phase", &p1, "rad"),
-            ("h2_gain", &g2, "output unit / input unit"),
-            ("coherence", &frf.coherence, "1"),
-            ("h1_random_error", &eps, "1"),
-        ] {
-            let file = format!("{q}_{stem}.npy");
-            arrays.push(json!({"file": file, "unit": unit, "column": name}));
-            data.push((file, v.clone()));
-            header.push(format!("{q}_{name}"));
-            cols.push(v.clone());
-        }
-        bode_points = bode_points.max(drawable(&f, &g1, true));
-        coh_points = coh_points.max(drawable(&f, &frf.coherence, false));
-        let keep: Vec<usize> = (0..f.len()).filter(|&i| f[i] > 0.0).collect();
-        let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<_>>();
-        let text = if bode.is_empty() {
-            crate::run::figures::H1_BAND
-        } else {
-            ""
+/// What an estimate writes per output column: the arrays (manifest entries and data), the
+/// CSV's columns, and the curves of the two figures.
+struct Columns {
+    arrays: Vec<serde_json::Value>,
+    data: Vec<(String, Vec<f64>)>,
+    header: Vec<String>,
+    cols: Vec<Vec<f64>>,
+    bode: Vec<Series>,
+    coh: Vec<XySeries>,
+    bode_points: usize,
+    coh_points: usize,
+    h1_random_error: Vec<Vec<f64>>,
+}
+
+impl Columns {
+    /// The columns of `frfs` (one per output column, file stems `stems`), over `f` (Hz).
+    fn of(
+        o: &EstimateOptions,
+        stems: &[String],
+        frfs: &[Frf],
+        opts: &WelchOptions,
+        n_segments: usize,
+    ) -> Self {
+        let f = frfs[0].freqs.clone();
+        let mut c = Columns {
+            arrays: vec![json!({"file": "frequency.npy", "unit": "Hz"})],
+            data: vec![("frequency.npy".into(), f.clone())],
+            header: vec!["frequency".to_string()],
+            cols: vec![f.clone()],
+            bode: Vec::new(),
+            coh: Vec::new(),
+            bode_points: 0,
+            coh_points: 0,
+            h1_random_error: Vec::new(),
         };
-        bode.push(
-            Series::new(format!("H1 {name}"), pick(&f), pick(&g1))
-                .phase(pick(&p1))
-                .band(Band::relative(text, &pick(&g1), &pick(&eps))),
-        );
-        h1_random_error.push(eps);
-        coh.push(XySeries::new(name.clone(), pick(&f), pick(&frf.coherence)));
+        for ((name, stem), frf) in o.output_columns.iter().zip(stems).zip(frfs) {
+            let g1 = frf.gain();
+            let p1 = frf.phase();
+            let g2: Vec<f64> = frf.h2.iter().map(|h| h.norm()).collect();
+            let n_d = random_error::effective_averages(opts, n_segments);
+            let eps: Vec<f64> = frf
+                .coherence
+                .iter()
+                .map(|&c| random_error::h1_random_error(c, n_d))
+                .collect();
+            for (q, v, unit) in [
+                ("h1_gain", &g1, "output unit / input unit"),
+                ("h1_phase", &p1, "rad"),
+                ("h2_gain", &g2, "output unit / input unit"),
+                ("coherence", &frf.coherence, "1"),
+                ("h1_random_error", &eps, "1"),
+            ] {
+                let file = format!("{q}_{stem}.npy");
+                c.arrays
+                    .push(json!({"file": file, "unit": unit, "column": name}));
+                c.data.push((file, v.clone()));
+                c.header.push(format!("{q}_{name}"));
+                c.cols.push(v.clone());
+            }
+            c.bode_points = c.bode_points.max(drawable(&f, &g1, true));
+            c.coh_points = c.coh_points.max(drawable(&f, &frf.coherence, false));
+            let keep: Vec<usize> = (0..f.len()).filter(|&i| f[i] > 0.0).collect();
+            let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<_>>();
+            let text = if c.bode.is_empty() {
+                crate::run::figures::H1_BAND
+            } else {
+                ""
+            };
+            c.bode.push(
+                Series::new(format!("H1 {name}"), pick(&f), pick(&g1))
+                    .phase(pick(&p1))
+                    .band(Band::relative(text, &pick(&g1), &pick(&eps))),
+            );
+            c.h1_random_error.push(eps);
+            c.coh
+                .push(XySeries::new(name.clone(), pick(&f), pick(&frf.coherence)));
+        }
+        c
     }
+}
 
-    // the arrays, the CSV, two figures per format, the manifest
-    let to_write = data.len() + 2 + 2 * formats.len();
-    stage_counting(
-        &format!("writing {}", o.out.display()),
-        Unit::Count("files"),
-        to_write as u64,
-    );
-    prepare_dir(&o.out, o.overwrite)?;
+/// The `.npy` arrays and `estimate.csv`; returns the files written.
+fn write_data(o: &EstimateOptions, c: &Columns) -> Result<Vec<String>> {
     let mut files = Vec::new();
-    for (file, v) in &data {
+    for (file, v) in &c.data {
         npy::write_f64(&o.out.join(file), &[v.len()], v)?;
         files.push(file.clone());
         stepped(1);
     }
-    let rows = (0..f.len()).map(|i| cols.iter().map(|c| c[i]).collect::<Vec<f64>>());
-    write_csv(&o.out.join("estimate.csv"), &header, rows)?;
+    let n = c.cols[0].len();
+    let rows = (0..n).map(|i| c.cols.iter().map(|col| col[i]).collect::<Vec<f64>>());
+    write_csv(&o.out.join("estimate.csv"), &c.header, rows)?;
     files.push("estimate.csv".into());
     stepped(1);
-    let skipped = |what: &str, n: usize| {
-        format!(
-            "{what} figure skipped: {n} drawable point(s) at positive frequencies (there are {} \
-             bins, segment length {}, nfft {}); the data files are complete",
-            f.len(),
-            opts.nperseg,
-            opts.nfft
-        )
-    };
-    if let Some(line) = plot::skipped(&formats) {
-        notes.push(line);
-    } else if !formats.is_empty() {
-        if bode_points >= 2 {
-            let written = plot::bode(
-                Output::new(o.out.join("bode")).formats(&formats),
-                &BodePlot {
-                    title: format!(
-                        "H1 of {} against {}",
-                        o.output_columns.join(", "),
-                        o.input_column
-                    ),
-                    x_label: "Frequency [Hz]".into(),
-                    gain_label: "Gain [output unit / input unit]".into(),
-                    series: bode,
-                    log_gain: true,
-                },
-            )?;
-            files.extend(written.iter().map(|p| file_name(p)));
-            stepped(written.len() as u64);
-        } else {
-            notes.push(skipped("Bode", bode_points));
-        }
-        if coh_points >= 2 {
-            let written = plot::lines(
-                Output::new(o.out.join("coherence")).formats(&formats),
-                &LinePlot {
-                    title: format!("Coherence against {}", o.input_column),
-                    x_label: "Frequency [Hz]".into(),
-                    y_label: "Magnitude-squared coherence [1]".into(),
-                    series: coh,
-                    log_x: true,
-                    log_y: false,
-                    bands: vec![],
-                },
-            )?;
-            files.extend(written.iter().map(|p| file_name(p)));
-            stepped(written.len() as u64);
-        } else {
-            notes.push(skipped("coherence", coh_points));
-        }
+    Ok(files)
+}
+
+/// The Bode figure of every H1 with its random-error band.
+fn bode_plot(o: &EstimateOptions, series: Vec<Series>) -> BodePlot {
+    BodePlot {
+        title: format!(
+            "H1 of {} against {}",
+            o.output_columns.join(", "),
+            o.input_column
+        ),
+        x_label: "Frequency [Hz]".into(),
+        gain_label: "Gain [output unit / input unit]".into(),
+        series,
+        log_gain: true,
     }
-    let manifest = json!({
+}
+
+/// The coherence of every output column.
+fn coherence_plot(o: &EstimateOptions, series: Vec<XySeries>) -> LinePlot {
+    LinePlot {
+        title: format!("Coherence against {}", o.input_column),
+        x_label: "Frequency [Hz]".into(),
+        y_label: "Magnitude-squared coherence [1]".into(),
+        series,
+        log_x: true,
+        log_y: false,
+        bands: vec![],
+    }
+}
+
+/// The manifest: the command, its input, the resolved Welch options, conventions, arrays,
+/// notes and files.
+fn manifest_json(
+    o: &EstimateOptions,
+    samples: usize,
+    opts: &WelchOptions,
+    n_segments: usize,
+    arrays: &[serde_json::Value],
+    notes: &[String],
+    files: &[String],
+) -> serde_json::Value {
+    json!({
         "status": "complete",
         "command": "estimate",
         "crate_version": env!("CARGO_PKG_VERSION"),
         "input": o.input.display().to_string(),
         "input_column": o.input_column,
         "output_columns": o.output_columns,
-        "samples": x.len(),
+        "samples": samples,
         "fs_hz": o.fs,
         "welch": {
             "preset": o.welch.preset.map(|_| "tfestimate"),
@@ -432,7 +517,7 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
             "noverlap": opts.noverlap,
             "nfft": opts.nfft,
             "detrend": opts.detrend.name(),
-            "n_segments": spectra.n_segments,
+            "n_segments": n_segments,
             "bin_spacing_hz": opts.bin_spacing(),
         },
         "conventions": {
@@ -443,17 +528,6 @@ pub fn run(o: &EstimateOptions) -> Result<Estimate> {
         "arrays": arrays,
         "notes": notes,
         "files": files,
-    });
-    let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Other(e.to_string()))?;
-    write_string(&o.out.join("manifest.json"), &text)?;
-    files.push("manifest.json".into());
-    stepped(1);
-    Ok(Estimate {
-        frfs,
-        options: opts,
-        h1_random_error,
-        notes,
-        files,
     })
 }
 
