@@ -333,56 +333,8 @@ pub fn run_on_observed(
         crate::engine::Precision::F64 => "f64",
         crate::engine::Precision::F32 => "f32",
     };
-    let engine_now = engine.name();
-    let precision_now = rundir::precision_of(&engine_now, file_precision);
-    let mut recomputed = vec![];
-    let mut progress = match (opts.resume, store::read_progress(&dir)?) {
-        (true, Some(p)) => {
-            let same = p.spec_hash == fresh.spec_hash
-                && p.variants == fresh.variants
-                && p.batch_size == fresh.batch_size
-                && p.shard == fresh.shard
-                && p.range == fresh.range
-                && p.layout == fresh.layout;
-            if !same {
-                return Err(Error::Other(format!(
-                    "{}: cannot resume: it was started with another sweep file (or table file), batch size or shard (spec {} batch {} shard {}/{}, now spec {} batch {} shard {}/{})",
-                    dir.display(), p.spec_hash, p.batch_size, p.shard.0, p.shard.1,
-                    fresh.spec_hash, fresh.batch_size, fresh.shard.0, fresh.shard.1
-                )));
-            }
-            for b in &p.finished {
-                rundir::check_engines(
-                    &format!("{}: cannot resume on {engine_now}", dir.display()),
-                    (&b.engine, &b.precision),
-                    (&engine_now, &precision_now),
-                    "resume it",
-                )?;
-            }
-            let mut p = p;
-            let mut good = vec![];
-            for b in std::mem::take(&mut p.finished) {
-                match store::read_batch(&dir, &b, &p.layout, &freqs) {
-                    Ok(_) => good.push(b),
-                    Err(e) => {
-                        if !opts.quiet {
-                            eprintln!("{e}; recomputing variants {}..{}", b.start, b.end);
-                        }
-                        recomputed.push(store::batch_path(&dir, b.start));
-                    }
-                }
-            }
-            p.finished = good;
-            p
-        }
-        (resume, _) => {
-            if resume && !opts.quiet {
-                eprintln!("{}: nothing to resume, starting afresh", dir.display());
-            }
-            rundir::claim(&dir, opts.overwrite, opts.quiet)?;
-            fresh
-        }
-    };
+    let (mut progress, recomputed) =
+        resume_or_claim(&dir, fresh, opts, &engine.name(), file_precision, &freqs)?;
     let todo = progress.todo();
     if !todo.is_empty() {
         // The directory changes: it must not look complete until it is assembled again.
@@ -407,48 +359,36 @@ pub fn run_on_observed(
     crate::engine::progress::clear_abandon();
     on_batch(done_variants, total_variants);
     for (k, range) in todo.iter().enumerate() {
+        let interrupted = |progress: &store::Progress| Error::Interrupted {
+            dir: dir.clone(),
+            done: progress.finished.len(),
+            total: progress.finished.len() + todo.len() - k,
+        };
         if STOP.load(Ordering::SeqCst) {
             bar.finish();
-            return Err(Error::Interrupted {
-                dir: dir.clone(),
-                done: progress.finished.len(),
-                total: progress.finished.len() + todo.len() - k,
-            });
+            return Err(interrupted(&progress));
         }
         let t = Instant::now();
         bar.begin_batch(done_variants);
         let metrics = match run_batch(engine, file, range.clone(), &record, &mut roads) {
             Err(Error::Abandoned) => {
                 bar.finish();
-                return Err(Error::Interrupted {
-                    dir: dir.clone(),
-                    done: progress.finished.len(),
-                    total: progress.finished.len() + todo.len() - k,
-                });
+                return Err(interrupted(&progress));
             }
             other => other?,
         };
         let seconds = t.elapsed().as_secs_f64();
         // After the batch: an engine that falls back says so in its name from then on.
         let name = engine.name();
-        for (k, v) in metrics.iter().enumerate() {
-            if let Some(h) = &v.history {
-                writer::write_history(&dir, range.start + k, h)?;
-            }
-        }
-        let (bytes, crc32) = store::write_batch(&dir, range.start, &progress.layout, &metrics)?;
-        let steps: u64 = metrics.iter().map(|v| v.steps).sum();
-        progress.finished.push(store::BatchRecord {
-            start: range.start,
-            end: range.end,
-            precision: rundir::precision_of(&name, file_precision),
-            engine: name,
-            bytes,
-            crc32,
+        let precision = rundir::precision_of(&name, file_precision);
+        let steps = record_batch(
+            &dir,
+            range,
+            &metrics,
+            (name, precision),
             seconds,
-            variant_steps: steps,
-        });
-        store::write_progress(&dir, &progress)?;
+            &mut progress,
+        )?;
         this.batches += 1;
         this.variant_steps += steps;
         this.integrate_seconds += seconds;
@@ -484,6 +424,100 @@ pub fn run_on_observed(
     }
     let s = assemble(&dir, file, &progress, &freqs, this, started, t0)?;
     Ok(RunSummary { recomputed, ..s })
+}
+
+/// The progress to continue from: with `--resume`, the directory's (refused when it was
+/// started otherwise or on another engine; batches whose files fail verification dropped and
+/// their paths returned); else `fresh`, after claiming the directory.
+fn resume_or_claim(
+    dir: &Path,
+    fresh: store::Progress,
+    opts: &RunOptions,
+    engine_now: &str,
+    file_precision: &str,
+    freqs: &[f64],
+) -> Result<(store::Progress, Vec<PathBuf>)> {
+    let precision_now = rundir::precision_of(engine_now, file_precision);
+    let mut recomputed = vec![];
+    let progress = match (opts.resume, store::read_progress(dir)?) {
+        (true, Some(p)) => {
+            let same = p.spec_hash == fresh.spec_hash
+                && p.variants == fresh.variants
+                && p.batch_size == fresh.batch_size
+                && p.shard == fresh.shard
+                && p.range == fresh.range
+                && p.layout == fresh.layout;
+            if !same {
+                return Err(Error::Other(format!(
+                    "{}: cannot resume: it was started with another sweep file (or table file), batch size or shard (spec {} batch {} shard {}/{}, now spec {} batch {} shard {}/{})",
+                    dir.display(), p.spec_hash, p.batch_size, p.shard.0, p.shard.1,
+                    fresh.spec_hash, fresh.batch_size, fresh.shard.0, fresh.shard.1
+                )));
+            }
+            for b in &p.finished {
+                rundir::check_engines(
+                    &format!("{}: cannot resume on {engine_now}", dir.display()),
+                    (&b.engine, &b.precision),
+                    (engine_now, &precision_now),
+                    "resume it",
+                )?;
+            }
+            let mut p = p;
+            let mut good = vec![];
+            for b in std::mem::take(&mut p.finished) {
+                match store::read_batch(dir, &b, &p.layout, freqs) {
+                    Ok(_) => good.push(b),
+                    Err(e) => {
+                        if !opts.quiet {
+                            eprintln!("{e}; recomputing variants {}..{}", b.start, b.end);
+                        }
+                        recomputed.push(store::batch_path(dir, b.start));
+                    }
+                }
+            }
+            p.finished = good;
+            p
+        }
+        (resume, _) => {
+            if resume && !opts.quiet {
+                eprintln!("{}: nothing to resume, starting afresh", dir.display());
+            }
+            rundir::claim(dir, opts.overwrite, opts.quiet)?;
+            fresh
+        }
+    };
+    Ok((progress, recomputed))
+}
+
+/// Writes a finished batch (its recorded histories and its batch file) and records it, with
+/// its engine and precision, in the progress file. Returns its RK4 steps.
+fn record_batch(
+    dir: &Path,
+    range: &std::ops::Range<usize>,
+    metrics: &[VariantMetrics],
+    (engine, precision): (String, String),
+    seconds: f64,
+    progress: &mut store::Progress,
+) -> Result<u64> {
+    for (k, v) in metrics.iter().enumerate() {
+        if let Some(h) = &v.history {
+            writer::write_history(dir, range.start + k, h)?;
+        }
+    }
+    let (bytes, crc32) = store::write_batch(dir, range.start, &progress.layout, metrics)?;
+    let steps: u64 = metrics.iter().map(|v| v.steps).sum();
+    progress.finished.push(store::BatchRecord {
+        start: range.start,
+        end: range.end,
+        precision,
+        engine,
+        bytes,
+        crc32,
+        seconds,
+        variant_steps: steps,
+    });
+    store::write_progress(dir, progress)?;
+    Ok(steps)
 }
 
 /// Builds the run directory from the batch files of `progress` (every variant covered by a
