@@ -108,7 +108,6 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
     let (linear, exact) =
         linearise(&plan.car).map_err(|e| Error::Other(format!("{}: {e}", file.source.name)))?;
     let exact = exact.then_some(linear);
-    let modes = natural_modes(&linear);
     let fs = 1.0 / (plan.dt * plan.decimation as f64);
     if band.1 >= 0.5 * fs {
         return Err(bad(
@@ -119,24 +118,9 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
             ),
         ));
     }
-    let bandwidth = modes
-        .iter()
-        .map(|m| 2.0 * m.damping_ratio.min(1.0) * m.undamped_freq_hz)
-        .fold(f64::INFINITY, f64::min);
-    let df_max = (bandwidth / 5.0).min(band.0);
-    let samples = (fs / df_max).ceil() as usize;
-    let resolution = fs / samples as f64;
-    let period = 1.0 / resolution;
-    let sigma = modes
-        .iter()
-        .map(|m| m.damping_ratio.min(1.0) * std::f64::consts::TAU * m.undamped_freq_hz)
-        .fold(f64::INFINITY, f64::min);
-    let transient_periods = ((100.0 / target).ln() / (sigma * period)).ceil().max(1.0) as usize;
-    let periods = if exact.is_some() { 1 } else { 2 };
-    let duration = (transient_periods + periods) as f64 * period;
-    let rk4 = (std::f64::consts::TAU * band.1 * plan.dt).powi(4) / 120.0;
-    let predicted_error = (-sigma * transient_periods as f64 * period).exp() + rk4;
-    let chirp = chirp_alternative(bandwidth, sigma, target, band);
+    let z = Sizing::of(&linear, fs, plan.dt, target, band, exact.is_some());
+    let chirp = chirp_alternative(z.bandwidth, z.sigma, target, band);
+    let (bandwidth, duration) = (z.bandwidth, z.duration);
     let mut notes = vec![format!(
         "chirp alternative for the same target: a linear chirp at {:.3e} Hz/s ({:.1} s over the band, \
          Hann segments of {:.1} s for a resolution bias of {target} at the narrowest half-power \
@@ -153,8 +137,130 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
             linear.spring_rate, linear.damping,
         ));
     }
-    // the copy: the excitation replaced, [spectral] dropped (the multisine sets its own), axes
-    // of the old excitation's keys (other than the amplitude) dropped
+    let (t, name) = designed_table(file, band, &z, &mut notes);
+    let with_realizations = |r: usize| -> Result<String> {
+        let mut t = t.clone();
+        if let Some(toml::Value::Table(e)) = t.get_mut("excitation") {
+            e.insert("realizations".into(), (r as i64).into());
+        }
+        toml::to_string(&t).map_err(|e| Error::Other(format!("writing the designed file: {e}")))
+    };
+    // a nonlinear car: a pilot of a few realizations on the file's own car sizes R
+    let pilot = if exact.is_none() {
+        let text = with_realizations(super::design_pilot::PILOT_REALIZATIONS)?;
+        let pilot_file = SweepFile::parse(&name, &text)?;
+        let p = super::design_pilot::run(&pilot_file, target)?;
+        notes.push(pilot_note(&p, target));
+        Some(p)
+    } else {
+        None
+    };
+    let realizations = pilot.as_ref().map_or(1, |p| p.written);
+    let body = with_realizations(realizations)?;
+    let Sizing {
+        resolution,
+        period,
+        transient_periods,
+        periods,
+        predicted_error,
+        ..
+    } = z;
+    let text = format!(
+        "# Written by `frfsweep design-excitation {} --target {target} --band {},{}`: a flat multisine\n\
+         # at {resolution} Hz ({period} s period), {transient_periods} transient + {periods} measured period(s), \
+         {realizations} realization(s):\n# {duration} s simulated per realization, predicted worst relative FRF error {predicted_error:.2e}.\n{body}",
+        file.source.name, band.0, band.1
+    );
+    // the design must parse as a sweep file
+    SweepFile::parse(&name, &text)?;
+    Ok(Design {
+        linear,
+        car_is_linear: exact.is_some(),
+        resolution,
+        transient_periods,
+        periods,
+        realizations,
+        duration,
+        predicted_error,
+        chirp,
+        pilot,
+        text,
+        notes,
+    })
+}
+
+/// The multisine's size for a linearised car: line spacing, periods and the predicted error.
+#[derive(Debug, Clone, Copy)]
+struct Sizing {
+    /// The narrowest half-power bandwidth `2 ζ f_n` of the modes (Hz).
+    bandwidth: f64,
+    /// The slowest decay rate `ζ ω_n` of the modes (1/s).
+    sigma: f64,
+    /// Line spacing (Hz).
+    resolution: f64,
+    /// Period `1 / resolution` (s).
+    period: f64,
+    /// Discarded periods.
+    transient_periods: usize,
+    /// Measured periods.
+    periods: usize,
+    /// Simulated time per realization (s).
+    duration: f64,
+    /// Predicted worst relative FRF error (1).
+    predicted_error: f64,
+}
+
+impl Sizing {
+    /// The sizing for `linear` at output rate `fs` (Hz) and time step `dt` (s), for `target`
+    /// over `band` (Hz); one measured period for a linear car, two otherwise.
+    fn of(
+        linear: &LinearQuarterCar,
+        fs: f64,
+        dt: f64,
+        target: f64,
+        band: (f64, f64),
+        car_is_linear: bool,
+    ) -> Self {
+        let modes = natural_modes(linear);
+        let bandwidth = modes
+            .iter()
+            .map(|m| 2.0 * m.damping_ratio.min(1.0) * m.undamped_freq_hz)
+            .fold(f64::INFINITY, f64::min);
+        let df_max = (bandwidth / 5.0).min(band.0);
+        let samples = (fs / df_max).ceil() as usize;
+        let resolution = fs / samples as f64;
+        let period = 1.0 / resolution;
+        let sigma = modes
+            .iter()
+            .map(|m| m.damping_ratio.min(1.0) * std::f64::consts::TAU * m.undamped_freq_hz)
+            .fold(f64::INFINITY, f64::min);
+        let transient_periods = ((100.0 / target).ln() / (sigma * period)).ceil().max(1.0) as usize;
+        let periods = if car_is_linear { 1 } else { 2 };
+        let duration = (transient_periods + periods) as f64 * period;
+        let rk4 = (std::f64::consts::TAU * band.1 * dt).powi(4) / 120.0;
+        let predicted_error = (-sigma * transient_periods as f64 * period).exp() + rk4;
+        Self {
+            bandwidth,
+            sigma,
+            resolution,
+            period,
+            transient_periods,
+            periods,
+            duration,
+            predicted_error,
+        }
+    }
+}
+
+/// The copy of the file: the excitation replaced by the multisine (one realization),
+/// [spectral] dropped (the multisine sets its own), axes of the old excitation's keys (other
+/// than the amplitude) dropped, each removal noted. Returns it and its name.
+fn designed_table(
+    file: &SweepFile,
+    band: (f64, f64),
+    z: &Sizing,
+    notes: &mut Vec<String>,
+) -> (toml::Table, String) {
     let mut t = file.table.clone();
     let amplitude = file.spec.excitation.amplitude.unwrap_or(0.005);
     let mut e = toml::Table::new();
@@ -164,11 +270,11 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
         "band".into(),
         toml::Value::Array(vec![band.0.into(), band.1.into()]),
     );
-    e.insert("resolution".into(), resolution.into());
-    e.insert("periods".into(), (periods as i64).into());
+    e.insert("resolution".into(), z.resolution.into());
+    e.insert("periods".into(), (z.periods as i64).into());
     e.insert(
         "transient_periods".into(),
-        (transient_periods as i64).into(),
+        (z.transient_periods as i64).into(),
     );
     e.insert("realizations".into(), 1i64.into());
     e.insert("seed".into(), 1i64.into());
@@ -193,74 +299,39 @@ pub fn design(file: &SweepFile, target: f64, band: (f64, f64)) -> Result<Design>
     let name = format!("{}-designed", file.spec.name);
     t.insert("name".into(), name.clone().into());
     t.insert("output".into(), format!("out/{name}").into());
-    let with_realizations = |r: usize| -> Result<String> {
-        let mut t = t.clone();
-        if let Some(toml::Value::Table(e)) = t.get_mut("excitation") {
-            e.insert("realizations".into(), (r as i64).into());
-        }
-        toml::to_string(&t).map_err(|e| Error::Other(format!("writing the designed file: {e}")))
-    };
-    // a nonlinear car: a pilot of a few realizations on the file's own car sizes R
-    let pilot = if exact.is_none() {
-        let text = with_realizations(super::design_pilot::PILOT_REALIZATIONS)?;
-        let pilot_file = SweepFile::parse(&name, &text)?;
-        let p = super::design_pilot::run(&pilot_file, target)?;
-        notes.push(format!(
-            "pilot: {} realization(s) of the design on the file's nonlinear car ({} variant(s), \
-             {:.1} s simulated in {:.2} s wall): worst distortion level σ_s/|G| = {:.3} \
-             ({} at {:.3} Hz), so R = ⌈({:.3}/{target})²⌉ = {}{}; the file runs {} realizations \
-             (BLA standard error ≤ {:.2e} if the pilot's σ_s holds; at the median line and \
-             response σ_s/|G| = {:.3}, which alone would need R = {})",
-            p.realizations,
-            p.variants,
-            p.simulated_seconds,
-            p.wall_seconds,
-            p.worst_distortion,
-            p.worst_response,
-            p.worst_frequency_hz,
-            p.worst_distortion,
-            p.needed,
-            if p.capped() {
-                format!(
-                    ", capped at {} (the most the designer writes)",
-                    super::design_pilot::MAX_REALIZATIONS
-                )
-            } else {
-                String::new()
-            },
-            p.written,
-            p.predicted_bla_error,
-            p.median_distortion,
-            ((p.median_distortion / target).powi(2).ceil() as usize).max(2)
-        ));
-        Some(p)
-    } else {
-        None
-    };
-    let realizations = pilot.as_ref().map_or(1, |p| p.written);
-    let body = with_realizations(realizations)?;
-    let text = format!(
-        "# Written by `frfsweep design-excitation {} --target {target} --band {},{}`: a flat multisine\n\
-         # at {resolution} Hz ({period} s period), {transient_periods} transient + {periods} measured period(s), \
-         {realizations} realization(s):\n# {duration} s simulated per realization, predicted worst relative FRF error {predicted_error:.2e}.\n{body}",
-        file.source.name, band.0, band.1
-    );
-    // the design must parse as a sweep file
-    SweepFile::parse(&name, &text)?;
-    Ok(Design {
-        linear,
-        car_is_linear: exact.is_some(),
-        resolution,
-        transient_periods,
-        periods,
-        realizations,
-        duration,
-        predicted_error,
-        chirp,
-        pilot,
-        text,
-        notes,
-    })
+    (t, name)
+}
+
+/// The note on the pilot run: the distortion it measured and the realizations it asks for.
+fn pilot_note(p: &super::design_pilot::Pilot, target: f64) -> String {
+    format!(
+        "pilot: {} realization(s) of the design on the file's nonlinear car ({} variant(s), \
+         {:.1} s simulated in {:.2} s wall): worst distortion level σ_s/|G| = {:.3} \
+         ({} at {:.3} Hz), so R = ⌈({:.3}/{target})²⌉ = {}{}; the file runs {} realizations \
+         (BLA standard error ≤ {:.2e} if the pilot's σ_s holds; at the median line and \
+         response σ_s/|G| = {:.3}, which alone would need R = {})",
+        p.realizations,
+        p.variants,
+        p.simulated_seconds,
+        p.wall_seconds,
+        p.worst_distortion,
+        p.worst_response,
+        p.worst_frequency_hz,
+        p.worst_distortion,
+        p.needed,
+        if p.capped() {
+            format!(
+                ", capped at {} (the most the designer writes)",
+                super::design_pilot::MAX_REALIZATIONS
+            )
+        } else {
+            String::new()
+        },
+        p.written,
+        p.predicted_bla_error,
+        p.median_distortion,
+        ((p.median_distortion / target).powi(2).ceil() as usize).max(2)
+    )
 }
 
 /// A linear chirp sized for the same target on the same linearised car (what the designer
