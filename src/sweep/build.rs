@@ -210,140 +210,18 @@ impl Checker<'_> {
 /// Builds the plan of a spec (one variant: axes already applied).
 pub fn plan(spec: &SweepSpec, src: &Source, cars: &CarCache) -> Result<Plan> {
     let c = Checker { src };
-    let v = &spec.vehicle;
-    let sprung_mass = c.positive("vehicle.sprung_mass", v.sprung_mass)?;
-    let unsprung_mass = c.positive("vehicle.unsprung_mass", v.unsprung_mass)?;
-    let gravity = c.non_negative("vehicle.gravity", v.gravity)?;
-    let car = QuarterCar {
-        sprung_mass,
-        unsprung_mass,
-        gravity,
-        spring: spring(&spec.spring, &c)?,
-        damper: damper(&spec.damper, &c)?,
-        tire: Tire {
-            stiffness: c.positive("tire.stiffness", spec.tire.stiffness)?,
-            damping: c.non_negative("tire.damping", spec.tire.damping)?,
-            lift_off: spec.tire.lift_off,
-        },
-    };
+    let car = quarter_car(spec, &c)?;
     let solved = cars
         .solve(&car)
         .map_err(|e| c.err("spring", e.to_string()))?;
-
     let integ = &spec.integration;
-    let dt = c.positive("integration.dt", integ.dt)?;
-    let output_rate = match integ.output_rate {
-        Some(r) => c.positive("integration.output_rate", r)?,
-        None => 1.0 / dt,
-    };
-    let ratio = 1.0 / (dt * output_rate);
-    let decimation = ratio.round();
-    if decimation < 1.0 || (ratio - decimation).abs() > 1e-6 * ratio {
-        return Err(c.err(
-            "integration.output_rate",
-            format!(
-                "{output_rate} Hz is not the integration rate {} Hz divided by a whole number (ratio {ratio:.6})",
-                1.0 / dt
-            ),
-        ));
-    }
-    if decimation > u32::MAX as f64 {
-        return Err(c.err(
-            "integration.output_rate",
-            format!(
-                "{output_rate} Hz keeps one sample in {decimation:.3e} steps, beyond the limit of {}",
-                u32::MAX
-            ),
-        ));
-    }
+    let (dt, output_rate, decimation) = output_decimation(integ, &c)?;
     let (excitation, duration, measure_start, harmonic) =
         super::excitation_plan::excitation(&spec.excitation, &c)?;
-    let nyquist = 0.5 * output_rate;
-    if excitation.max_frequency() >= nyquist {
-        return Err(c.err(
-            "integration.output_rate",
-            format!(
-                "{output_rate} Hz samples the input's top frequency {} Hz at or above Nyquist ({nyquist} Hz): use more than {} Hz",
-                excitation.max_frequency(),
-                2.0 * excitation.max_frequency()
-            ),
-        ));
-    }
-    if let Some((f, k)) = harmonic {
-        // The fit's top harmonic must lie below Nyquist too, or it aliases onto the lower ones
-        // and the THD is meaningless.
-        let top = k as f64 * f;
-        if top >= nyquist {
-            let fits = ((nyquist / f).ceil() as usize).saturating_sub(1);
-            return Err(c.err(
-                "excitation.harmonics",
-                format!(
-                    "harmonic {k} of {f} Hz ({top} Hz) is at or above the Nyquist frequency {nyquist} Hz of `integration.output_rate` = {output_rate} Hz: fit at most {fits} harmonics (excitation.harmonics), or raise integration.output_rate above {} Hz",
-                    2.0 * top
-                ),
-            ));
-        }
-    }
-    let steps_f = (duration / dt).round();
-    if steps_f.is_nan() || steps_f > budget::MAX_STEPS_PER_VARIANT as f64 {
-        return Err(c.err(
-            "integration.dt",
-            format!(
-                "{duration:.6e} s of excitation at dt = {dt} s is {steps_f:.3e} RK4 steps, beyond the limit of 2^53 ({:.3e}) per variant: raise dt or shorten the excitation",
-                budget::MAX_STEPS_PER_VARIANT as f64
-            ),
-        ));
-    }
-    let steps = steps_f as u64;
-    if steps == 0 {
-        return Err(c.err("integration.dt", "the run is shorter than one step"));
-    }
-    let histogram = match &spec.outputs.histogram {
-        Some(h) => {
-            if h.bins == 0 {
-                return Err(c.err("outputs.histogram.bins", "must be at least 1"));
-            }
-            if h.bins > budget::MAX_HISTOGRAM_BINS {
-                return Err(c.err(
-                    "outputs.histogram.bins",
-                    format!(
-                        "{} bins are beyond the limit of {}",
-                        h.bins,
-                        budget::MAX_HISTOGRAM_BINS
-                    ),
-                ));
-            }
-            c.finite("outputs.histogram.min", h.min)?;
-            c.finite("outputs.histogram.max", h.max)?;
-            if h.max <= h.min {
-                return Err(c.err(
-                    "outputs.histogram.max",
-                    format!("must exceed min ({} m)", h.min),
-                ));
-            }
-            Some((h.bins, h.min, h.max))
-        }
-        None => None,
-    };
-    let mut responses = Vec::new();
-    for (i, name) in spec.outputs.responses.iter().enumerate() {
-        let r = Response::from_name(name).ok_or_else(|| {
-            let all: Vec<_> = Response::ALL.iter().map(|r| r.name()).collect();
-            c.err(
-                &format!("outputs.responses[{i}]"),
-                format!("unknown response \"{name}\"; known: {}", all.join(", ")),
-            )
-        })?;
-        responses.push(r);
-    }
-    for (i, f) in spec.outputs.formats.iter().enumerate() {
-        if !["npy", "csv", "mat", "png", "svg"].contains(&f.as_str()) {
-            return Err(c.err(
-                &format!("outputs.formats[{i}]"),
-                format!("unknown format \"{f}\"; known: npy, csv, mat, png, svg"),
-            ));
-        }
-    }
+    check_nyquist(&excitation, harmonic, output_rate, &c)?;
+    let steps = step_count(duration, dt, &c)?;
+    let histogram = histogram(spec.outputs.histogram.as_ref(), &c)?;
+    let responses = outputs(&spec.outputs, &c)?;
     let measured =
         ((steps / decimation as u64) as f64 - measure_start * output_rate).max(0.0) as usize + 1;
     let spectral = if let Excitation::Multisine(m) = &excitation {
@@ -374,6 +252,169 @@ pub fn plan(spec: &SweepSpec, src: &Source, cars: &CarCache) -> Result<Plan> {
         responses,
         spectral,
     })
+}
+
+/// The quarter car of a spec: masses (kg), gravity (m/s²), spring, damper and tire, checked.
+fn quarter_car(spec: &SweepSpec, c: &Checker) -> Result<QuarterCar> {
+    let v = &spec.vehicle;
+    let sprung_mass = c.positive("vehicle.sprung_mass", v.sprung_mass)?;
+    let unsprung_mass = c.positive("vehicle.unsprung_mass", v.unsprung_mass)?;
+    let gravity = c.non_negative("vehicle.gravity", v.gravity)?;
+    Ok(QuarterCar {
+        sprung_mass,
+        unsprung_mass,
+        gravity,
+        spring: spring(&spec.spring, c)?,
+        damper: damper(&spec.damper, c)?,
+        tire: Tire {
+            stiffness: c.positive("tire.stiffness", spec.tire.stiffness)?,
+            damping: c.non_negative("tire.damping", spec.tire.damping)?,
+            lift_off: spec.tire.lift_off,
+        },
+    })
+}
+
+/// The time step (s), output rate (Hz) and decimation (steps per output sample, a whole
+/// number) of the integration table.
+fn output_decimation(integ: &IntegrationSpec, c: &Checker) -> Result<(f64, f64, f64)> {
+    let dt = c.positive("integration.dt", integ.dt)?;
+    let output_rate = match integ.output_rate {
+        Some(r) => c.positive("integration.output_rate", r)?,
+        None => 1.0 / dt,
+    };
+    let ratio = 1.0 / (dt * output_rate);
+    let decimation = ratio.round();
+    if decimation < 1.0 || (ratio - decimation).abs() > 1e-6 * ratio {
+        return Err(c.err(
+            "integration.output_rate",
+            format!(
+                "{output_rate} Hz is not the integration rate {} Hz divided by a whole number (ratio {ratio:.6})",
+                1.0 / dt
+            ),
+        ));
+    }
+    if decimation > u32::MAX as f64 {
+        return Err(c.err(
+            "integration.output_rate",
+            format!(
+                "{output_rate} Hz keeps one sample in {decimation:.3e} steps, beyond the limit of {}",
+                u32::MAX
+            ),
+        ));
+    }
+    Ok((dt, output_rate, decimation))
+}
+
+/// Refuses an input, or a harmonic fit, at or above the Nyquist frequency of the output
+/// rate (Hz).
+fn check_nyquist(
+    excitation: &Excitation,
+    harmonic: Option<(f64, usize)>,
+    output_rate: f64,
+    c: &Checker,
+) -> Result<()> {
+    let nyquist = 0.5 * output_rate;
+    if excitation.max_frequency() >= nyquist {
+        return Err(c.err(
+            "integration.output_rate",
+            format!(
+                "{output_rate} Hz samples the input's top frequency {} Hz at or above Nyquist ({nyquist} Hz): use more than {} Hz",
+                excitation.max_frequency(),
+                2.0 * excitation.max_frequency()
+            ),
+        ));
+    }
+    if let Some((f, k)) = harmonic {
+        // The fit's top harmonic must lie below Nyquist too, or it aliases onto the lower ones
+        // and the THD is meaningless.
+        let top = k as f64 * f;
+        if top >= nyquist {
+            let fits = ((nyquist / f).ceil() as usize).saturating_sub(1);
+            return Err(c.err(
+                "excitation.harmonics",
+                format!(
+                    "harmonic {k} of {f} Hz ({top} Hz) is at or above the Nyquist frequency {nyquist} Hz of `integration.output_rate` = {output_rate} Hz: fit at most {fits} harmonics (excitation.harmonics), or raise integration.output_rate above {} Hz",
+                    2.0 * top
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The RK4 steps of `duration` (s) at `dt` (s): at least one, at most
+/// [`budget::MAX_STEPS_PER_VARIANT`].
+fn step_count(duration: f64, dt: f64, c: &Checker) -> Result<u64> {
+    let steps_f = (duration / dt).round();
+    if steps_f.is_nan() || steps_f > budget::MAX_STEPS_PER_VARIANT as f64 {
+        return Err(c.err(
+            "integration.dt",
+            format!(
+                "{duration:.6e} s of excitation at dt = {dt} s is {steps_f:.3e} RK4 steps, beyond the limit of 2^53 ({:.3e}) per variant: raise dt or shorten the excitation",
+                budget::MAX_STEPS_PER_VARIANT as f64
+            ),
+        ));
+    }
+    let steps = steps_f as u64;
+    if steps == 0 {
+        return Err(c.err("integration.dt", "the run is shorter than one step"));
+    }
+    Ok(steps)
+}
+
+/// The deflection histogram's bins and range (m), checked.
+fn histogram(h: Option<&HistogramSpec>, c: &Checker) -> Result<Option<(usize, f64, f64)>> {
+    Ok(match h {
+        Some(h) => {
+            if h.bins == 0 {
+                return Err(c.err("outputs.histogram.bins", "must be at least 1"));
+            }
+            if h.bins > budget::MAX_HISTOGRAM_BINS {
+                return Err(c.err(
+                    "outputs.histogram.bins",
+                    format!(
+                        "{} bins are beyond the limit of {}",
+                        h.bins,
+                        budget::MAX_HISTOGRAM_BINS
+                    ),
+                ));
+            }
+            c.finite("outputs.histogram.min", h.min)?;
+            c.finite("outputs.histogram.max", h.max)?;
+            if h.max <= h.min {
+                return Err(c.err(
+                    "outputs.histogram.max",
+                    format!("must exceed min ({} m)", h.min),
+                ));
+            }
+            Some((h.bins, h.min, h.max))
+        }
+        None => None,
+    })
+}
+
+/// The reported responses, the formats checked.
+fn outputs(o: &OutputsSpec, c: &Checker) -> Result<Vec<Response>> {
+    let mut responses = Vec::new();
+    for (i, name) in o.responses.iter().enumerate() {
+        let r = Response::from_name(name).ok_or_else(|| {
+            let all: Vec<_> = Response::ALL.iter().map(|r| r.name()).collect();
+            c.err(
+                &format!("outputs.responses[{i}]"),
+                format!("unknown response \"{name}\"; known: {}", all.join(", ")),
+            )
+        })?;
+        responses.push(r);
+    }
+    for (i, f) in o.formats.iter().enumerate() {
+        if !["npy", "csv", "mat", "png", "svg"].contains(&f.as_str()) {
+            return Err(c.err(
+                &format!("outputs.formats[{i}]"),
+                format!("unknown format \"{f}\"; known: npy, csv, mat, png, svg"),
+            ));
+        }
+    }
+    Ok(responses)
 }
 
 fn spectral(
