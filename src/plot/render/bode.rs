@@ -17,11 +17,54 @@ pub fn bode(out: impl Into<Output>, plot: &BodePlot) -> Result<Vec<std::path::Pa
     save(plot, out)
 }
 
+/// Gain curves of a Bode plot, each a list of drawable runs of (Hz, gain) points.
+type Segments = Vec<Vec<(f64, f64)>>;
+
 impl Figure for BodePlot {
     fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
         if self.series.is_empty() {
             return Err(DrawError::NoData("Bode plot has no series".into()));
         }
+        let (gains, phases) = self.curves()?;
+        let gain_pts = || gains.iter().flatten().flatten();
+        let phase_pts = || phases.iter().flatten().flatten().flatten();
+        if gain_pts().next().is_none() {
+            return Err(DrawError::NoData(format!(
+                "Bode plot: no finite{} gain at a positive frequency in any series",
+                if self.log_gain { ", positive" } else { "" }
+            )));
+        }
+        let has_phase = phase_pts().next().is_some();
+
+        let (flo, fhi) = data_range(gain_pts().chain(phase_pts()).map(|p| p.0), true)
+            .expect("non-empty: checked above");
+        let x = Axis::frequency(flo, fhi, true).with_suffix(" Hz");
+        let y = value_axis(
+            gain_pts().map(|p| p.1).chain(self.band_ends()),
+            self.log_gain,
+        );
+
+        let theme = Theme::for_area(area);
+        let body = frame(area, &self.title, &theme)?;
+        let (top, bottom) = if has_phase {
+            let h = body.dim_in_pixel().1;
+            let (t, b) = body.split_vertically((h as f64 * 0.58) as u32);
+            (t, Some(b))
+        } else {
+            (body, None)
+        };
+        self.draw_gain(&top, (&x, &y), &gains, has_phase, &theme)?;
+        if let Some(bottom) = bottom {
+            self.draw_phase(&bottom, &x, &phases, &theme)?;
+        }
+        Ok(())
+    }
+}
+
+impl BodePlot {
+    /// Every series' gain and phase (deg) curves, checked against its frequencies; the phases
+    /// unwrapped and on one branch.
+    fn curves(&self) -> Result<(Vec<Segments>, Vec<Option<Segments>>), DrawError> {
         let mut gains = Vec::with_capacity(self.series.len());
         let mut phases = Vec::with_capacity(self.series.len());
         for (i, s) in self.series.iter().enumerate() {
@@ -78,22 +121,13 @@ impl Figure for BodePlot {
                 }
             }
         }
-        let gain_pts = || gains.iter().flatten().flatten();
-        let phase_pts = || phases.iter().flatten().flatten().flatten();
-        if gain_pts().next().is_none() {
-            return Err(DrawError::NoData(format!(
-                "Bode plot: no finite{} gain at a positive frequency in any series",
-                if self.log_gain { ", positive" } else { "" }
-            )));
-        }
-        let has_phase = phase_pts().next().is_some();
+        Ok((gains, phases))
+    }
 
-        let (flo, fhi) = data_range(gain_pts().chain(phase_pts()).map(|p| p.0), true)
-            .expect("non-empty: checked above");
-        let x = Axis::frequency(flo, fhi, true).with_suffix(" Hz");
-        // the bands widen the gain axis by at most a factor of 2 about their curve
-        let band_ends: Vec<f64> = self
-            .series
+    /// The ends of every band where its curve is drawn: they widen the gain axis by at most a
+    /// factor of 2 about the curve.
+    fn band_ends(&self) -> Vec<f64> {
+        self.series
             .iter()
             .flat_map(|s| {
                 s.bands.iter().flat_map(move |b| {
@@ -110,23 +144,20 @@ impl Figure for BodePlot {
                     })
                 })
             })
-            .collect();
-        let y = value_axis(
-            gain_pts().map(|p| p.1).chain(band_ends.iter().copied()),
-            self.log_gain,
-        );
+            .collect()
+    }
 
-        let theme = Theme::for_area(area);
-        let body = frame(area, &self.title, &theme)?;
-        let (top, bottom) = if has_phase {
-            let h = body.dim_in_pixel().1;
-            let (t, b) = body.split_vertically((h as f64 * 0.58) as u32);
-            (t, Some(b))
-        } else {
-            (body, None)
-        };
-
-        let mut gain_chart = ChartBuilder::on(&top)
+    /// The gain panel: bands under the curves, the curves, and the legend (curves and
+    /// labelled bands).
+    fn draw_gain<DB: DrawingBackend>(
+        &self,
+        top: &DrawingArea<DB, Shift>,
+        (x, y): (&Axis, &Axis),
+        gains: &[Segments],
+        has_phase: bool,
+        theme: &Theme,
+    ) -> Result<(), DrawError> {
+        let mut gain_chart = ChartBuilder::on(top)
             .margin_top(theme.margin / 2)
             .margin_right(theme.margin * 2)
             .margin_left(theme.margin / 2)
@@ -144,26 +175,26 @@ impl Figure for BodePlot {
             x_tick_labels: !has_phase,
             grid: true,
         };
-        draw_mesh(&mut gain_chart, &x, &y, spec, &theme)?;
+        draw_mesh(&mut gain_chart, x, y, spec, theme)?;
         // bands under every curve, each labelled after its curve in the legend
         for (i, s) in self.series.iter().enumerate() {
             for (m, b) in s.bands.iter().enumerate() {
                 let fill = band_fill(i, m);
                 gain_chart.draw_series(
-                    band_polygons(&s.freq_hz, b, &y)
+                    band_polygons(&s.freq_hz, b, y)
                         .into_iter()
                         .map(|p| Polygon::new(p, fill)),
                 )?;
             }
         }
-        for (i, (s, segs)) in self.series.iter().zip(&gains).enumerate() {
+        for (i, (s, segs)) in self.series.iter().zip(gains).enumerate() {
             draw_series(
                 &mut gain_chart,
                 segs,
                 s.style,
                 series_color(i),
                 &s.label,
-                &theme,
+                theme,
             )?;
             for (m, b) in s
                 .bands
@@ -182,39 +213,47 @@ impl Figure for BodePlot {
             }
         }
         let any_label = self.series.iter().any(|s| !s.label.is_empty());
-        let corner = best_legend_corner(&x, &y, gain_pts().copied());
-        draw_legend(&mut gain_chart, any_label, corner, &theme)?;
+        let corner = best_legend_corner(x, y, gains.iter().flatten().flatten().copied());
+        draw_legend(&mut gain_chart, any_label, corner, theme)
+    }
 
-        if let Some(bottom) = bottom {
-            let (plo, phi) = data_range(phase_pts().map(|p| p.1), false).expect("has_phase");
-            let pad = ((phi - plo) * 0.05).max(1.0);
-            // As many ticks as fit with 1.5 label heights between them.
-            let plot_h = bottom.dim_in_pixel().1 as f64 - (theme.x_area + theme.margin) as f64;
-            let max_ticks = ((plot_h / (1.5 * theme.tick)) as usize).clamp(3, 9);
-            let py = Axis::linear_with_steps(
-                plo - pad,
-                phi + pad,
-                &[5.0, 10.0, 15.0, 30.0, 45.0, 90.0, 180.0, 360.0],
-                max_ticks,
-            );
-            let mut phase_chart = ChartBuilder::on(&bottom)
-                .margin_top(theme.margin / 2)
-                .margin_right(theme.margin * 2)
-                .margin_left(theme.margin / 2)
-                .x_label_area_size(theme.x_area)
-                .y_label_area_size(theme.y_area)
-                .build_cartesian_2d(x.clone(), py.clone())?;
-            let spec = MeshSpec {
-                x_label: &self.x_label,
-                y_label: "Phase [deg]",
-                x_tick_labels: true,
-                grid: true,
-            };
-            draw_mesh(&mut phase_chart, &x, &py, spec, &theme)?;
-            for (i, (s, segs)) in self.series.iter().zip(&phases).enumerate() {
-                if let Some(segs) = segs {
-                    draw_series(&mut phase_chart, segs, s.style, series_color(i), "", &theme)?;
-                }
+    /// The phase panel (deg) below the gain panel, on the same frequency axis.
+    fn draw_phase<DB: DrawingBackend>(
+        &self,
+        bottom: &DrawingArea<DB, Shift>,
+        x: &Axis,
+        phases: &[Option<Segments>],
+        theme: &Theme,
+    ) -> Result<(), DrawError> {
+        let phase_pts = || phases.iter().flatten().flatten().flatten();
+        let (plo, phi) = data_range(phase_pts().map(|p| p.1), false).expect("has_phase");
+        let pad = ((phi - plo) * 0.05).max(1.0);
+        // As many ticks as fit with 1.5 label heights between them.
+        let plot_h = bottom.dim_in_pixel().1 as f64 - (theme.x_area + theme.margin) as f64;
+        let max_ticks = ((plot_h / (1.5 * theme.tick)) as usize).clamp(3, 9);
+        let py = Axis::linear_with_steps(
+            plo - pad,
+            phi + pad,
+            &[5.0, 10.0, 15.0, 30.0, 45.0, 90.0, 180.0, 360.0],
+            max_ticks,
+        );
+        let mut phase_chart = ChartBuilder::on(bottom)
+            .margin_top(theme.margin / 2)
+            .margin_right(theme.margin * 2)
+            .margin_left(theme.margin / 2)
+            .x_label_area_size(theme.x_area)
+            .y_label_area_size(theme.y_area)
+            .build_cartesian_2d(x.clone(), py.clone())?;
+        let spec = MeshSpec {
+            x_label: &self.x_label,
+            y_label: "Phase [deg]",
+            x_tick_labels: true,
+            grid: true,
+        };
+        draw_mesh(&mut phase_chart, x, &py, spec, theme)?;
+        for (i, (s, segs)) in self.series.iter().zip(phases).enumerate() {
+            if let Some(segs) = segs {
+                draw_series(&mut phase_chart, segs, s.style, series_color(i), "", theme)?;
             }
         }
         Ok(())

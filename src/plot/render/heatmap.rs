@@ -7,7 +7,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::{data_range, usable, Axis};
 use super::{
-    draw_mesh, frame, save, viridis, DrawError, Figure, HeatMap, MeshSpec, Output, PlotError, Theme,
+    draw_mesh, frame, save, viridis, Chart, DrawError, Figure, HeatMap, MeshSpec, Output,
+    PlotError, Theme,
 };
 
 /// Writes `map` as `<stem>.png` and `<stem>.svg` (or as `out` says) and
@@ -84,18 +85,7 @@ impl Figure for HeatMap {
                 nx * ny
             )));
         }
-        let (zlo, zhi) = data_range(self.z.iter().copied(), self.log_z).ok_or_else(|| {
-            DrawError::NoData(format!(
-                "heat map z has no finite{} value",
-                if self.log_z { " positive" } else { "" }
-            ))
-        })?;
-        let zaxis = Axis::new(zlo, zhi, self.log_z);
-        let (zlo, zhi) = if zlo < zhi {
-            (zlo, zhi)
-        } else {
-            zaxis.bounds()
-        };
+        let (zlo, zhi) = self.colour_range()?;
         let zt = |z: f64| -> f64 {
             if self.log_z {
                 (z.log10() - zlo.log10()) / (zhi.log10() - zlo.log10())
@@ -132,40 +122,51 @@ impl Figure for HeatMap {
                 )
             })
         }))?;
+        self.draw_outlines(&mut chart, (&xe, &ye), &theme)?;
+        // Grid lines on top of the cells would hide them: axes and labels only.
+        let spec = MeshSpec {
+            x_label: &self.x_label,
+            y_label: &self.y_label,
+            x_tick_labels: true,
+            grid: false,
+        };
+        draw_mesh(&mut chart, &x, &y, spec, &theme)?;
+        self.draw_colour_bar(&side, &bar, &theme)
+    }
+}
+
+impl HeatMap {
+    /// The range of `z` the colours span: its finite (positive, on a log scale) values, or the
+    /// axis's bounds about a single value.
+    fn colour_range(&self) -> Result<(f64, f64), DrawError> {
+        let (zlo, zhi) = data_range(self.z.iter().copied(), self.log_z).ok_or_else(|| {
+            DrawError::NoData(format!(
+                "heat map z has no finite{} value",
+                if self.log_z { " positive" } else { "" }
+            ))
+        })?;
+        let zaxis = Axis::new(zlo, zhi, self.log_z);
+        Ok(if zlo < zhi {
+            (zlo, zhi)
+        } else {
+            zaxis.bounds()
+        })
+    }
+
+    /// The outlines of the regions over the cells (cell edges `xe`, `ye`), with a legend.
+    fn draw_outlines<'a, DB: DrawingBackend + 'a>(
+        &self,
+        chart: &mut Chart<'a, DB>,
+        (xe, ye): (&[f64], &[f64]),
+        theme: &Theme,
+    ) -> Result<(), DrawError> {
+        let (nx, ny) = (self.x.len(), self.y.len());
         let mut labelled = false;
         for o in &self.outlines {
             if o.cells.len() != nx * ny || !o.cells.iter().any(|&c| c) {
                 continue;
             }
-            let inside = |ix: isize, iy: isize| {
-                ix >= 0
-                    && iy >= 0
-                    && (ix as usize) < nx
-                    && (iy as usize) < ny
-                    && o.cells[iy as usize * nx + ix as usize]
-            };
-            let mut edges = vec![];
-            for iy in 0..ny {
-                for ix in 0..nx {
-                    if !o.cells[iy * nx + ix] {
-                        continue;
-                    }
-                    let (i, j) = (ix as isize, iy as isize);
-                    let (x0, x1, y0, y1) = (xe[ix], xe[ix + 1], ye[iy], ye[iy + 1]);
-                    if !inside(i - 1, j) {
-                        edges.push(vec![(x0, y0), (x0, y1)]);
-                    }
-                    if !inside(i + 1, j) {
-                        edges.push(vec![(x1, y0), (x1, y1)]);
-                    }
-                    if !inside(i, j - 1) {
-                        edges.push(vec![(x0, y0), (x1, y0)]);
-                    }
-                    if !inside(i, j + 1) {
-                        edges.push(vec![(x0, y1), (x1, y1)]);
-                    }
-                }
-            }
+            let edges = outline_edges(&o.cells, xe, ye);
             let colour = RGBColor(o.rgb.0, o.rgb.1, o.rgb.2);
             let style = colour.stroke_width(3);
             chart
@@ -185,17 +186,18 @@ impl Figure for HeatMap {
                 .label_font(theme.font(theme.legend))
                 .draw()?;
         }
-        // Grid lines on top of the cells would hide them: axes and labels only.
-        let spec = MeshSpec {
-            x_label: &self.x_label,
-            y_label: &self.y_label,
-            x_tick_labels: true,
-            grid: false,
-        };
-        draw_mesh(&mut chart, &x, &y, spec, &theme)?;
+        Ok(())
+    }
 
+    /// The colour bar beside the map, with the z label reading bottom to top.
+    fn draw_colour_bar<DB: DrawingBackend>(
+        &self,
+        side: &DrawingArea<DB, Shift>,
+        bar: &Axis,
+        theme: &Theme,
+    ) -> Result<(), DrawError> {
         let no_x = Axis::new(0.0, 1.0, false).without_ticks();
-        let mut cb = ChartBuilder::on(&side)
+        let mut cb = ChartBuilder::on(side)
             .margin_top(theme.margin / 2)
             .margin_right(theme.margin / 2)
             .margin_left(theme.margin * 2)
@@ -205,7 +207,7 @@ impl Figure for HeatMap {
         let steps = 256;
         cb.draw_series((0..steps).map(|i| {
             let (a, b) = (i as f64 / steps as f64, (i + 1) as f64 / steps as f64);
-            let (za, zb) = (at_fraction(&bar, a), at_fraction(&bar, b));
+            let (za, zb) = (at_fraction(bar, a), at_fraction(bar, b));
             Rectangle::new([(0.0, zb), (1.0, za)], viridis((a + b) / 2.0).filled())
         }))?;
         let spec = MeshSpec {
@@ -214,7 +216,7 @@ impl Figure for HeatMap {
             x_tick_labels: false,
             grid: false,
         };
-        draw_mesh(&mut cb, &no_x, &bar, spec, &theme)?;
+        draw_mesh(&mut cb, &no_x, bar, spec, theme)?;
         if !self.z_label.is_empty() {
             // Reads bottom to top, like the y label on the left.
             let (w, h) = side.dim_in_pixel();
@@ -235,6 +237,42 @@ impl Figure for HeatMap {
         ))?;
         Ok(())
     }
+}
+
+/// The boundary of the region `cells` (row-major, `ye.len() - 1` rows of `xe.len() - 1`):
+/// every cell edge between a cell inside and one outside (or the map's border).
+fn outline_edges(cells: &[bool], xe: &[f64], ye: &[f64]) -> Vec<Vec<(f64, f64)>> {
+    let (nx, ny) = (xe.len() - 1, ye.len() - 1);
+    let inside = |ix: isize, iy: isize| {
+        ix >= 0
+            && iy >= 0
+            && (ix as usize) < nx
+            && (iy as usize) < ny
+            && cells[iy as usize * nx + ix as usize]
+    };
+    let mut edges = vec![];
+    for iy in 0..ny {
+        for ix in 0..nx {
+            if !cells[iy * nx + ix] {
+                continue;
+            }
+            let (i, j) = (ix as isize, iy as isize);
+            let (x0, x1, y0, y1) = (xe[ix], xe[ix + 1], ye[iy], ye[iy + 1]);
+            if !inside(i - 1, j) {
+                edges.push(vec![(x0, y0), (x0, y1)]);
+            }
+            if !inside(i + 1, j) {
+                edges.push(vec![(x1, y0), (x1, y1)]);
+            }
+            if !inside(i, j - 1) {
+                edges.push(vec![(x0, y0), (x1, y0)]);
+            }
+            if !inside(i, j + 1) {
+                edges.push(vec![(x0, y1), (x1, y1)]);
+            }
+        }
+    }
+    edges
 }
 
 /// Value at fraction `f` of `axis` (inverse of [`Axis::fraction`]).
