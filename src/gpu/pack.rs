@@ -382,6 +382,8 @@ fn f(v: f64) -> f32 {
     v as f32
 }
 
+/// The parameters of variant `index` of a batch: its car, road and observers; tables,
+/// segments and harmonics go into `pk`, a recorded variant's index into `slots`.
 fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) -> Result<Params> {
     let sys = &job.system;
     let mut p = Params {
@@ -394,8 +396,29 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
         control_half_step: u32::MAX,
         ..Default::default()
     };
+    let mut flags = pack_spring(pk, job, &mut p)?;
+    flags |= pack_damper(pk, job, &mut p)?;
+    // tire
+    p.tire_stiffness = f(sys.tire.stiffness);
+    p.tire_damping = f(sys.tire.damping);
+    if sys.tire.lift_off {
+        flags |= F_LIFT_OFF;
+    }
+    // integration (f32 arithmetic, as the CPU f32 engine forms h/2 and h/6)
+    p.h = job.dt as f32;
+    p.half_h = p.h * 0.5;
+    p.sixth_h = p.h / 6.0;
+    p.steps = job.steps as u32;
+    flags |= pack_road(pk, job, &mut p)?;
+    flags |= pack_observers(job, index, slots, &mut p)?;
+    p.flags = flags;
+    Ok(p)
+}
+
+/// The spring: its curve (a table into `pk`), offset and stops; returns its flags.
+fn pack_spring(pk: &mut Packer, job: &Job, p: &mut Params) -> Result<u32> {
+    let sys = &job.system;
     let mut flags = 0;
-    // spring
     match &sys.spring.curve {
         SpringCurve::Linear { rate } => p.spring_rate = f(*rate),
         SpringCurve::Table(t) => {
@@ -421,7 +444,14 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
     if s.bump_stop.is_some() || s.hard_limit.is_some() || s.rebound_stop.is_some() {
         flags |= F_STOPS;
     }
-    // damper
+    Ok(flags)
+}
+
+/// The damper: its curve (tables into `pk`), hysteresis, friction and control; returns its
+/// flags.
+fn pack_damper(pk: &mut Packer, job: &Job, p: &mut Params) -> Result<u32> {
+    let sys = &job.system;
+    let mut flags = 0;
     let d = &sys.damper;
     match &d.curve {
         DamperCurve::Linear { coefficient } => {
@@ -466,18 +496,13 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
         let j = first_half_step_at(c.step_time, job.dt, 2 * job.steps);
         p.control_half_step = j.min(u32::MAX as u64) as u32;
     }
-    // tire
-    p.tire_stiffness = f(sys.tire.stiffness);
-    p.tire_damping = f(sys.tire.damping);
-    if sys.tire.lift_off {
-        flags |= F_LIFT_OFF;
-    }
-    // integration (f32 arithmetic, as the CPU f32 engine forms h/2 and h/6)
-    p.h = job.dt as f32;
-    p.half_h = p.h * 0.5;
-    p.sixth_h = p.h / 6.0;
-    p.steps = job.steps as u32;
-    // road
+    Ok(flags)
+}
+
+/// The road: a sine, chirp segments or harmonics (shared between variants with one road)
+/// into `pk`; returns its flags.
+fn pack_road(pk: &mut Packer, job: &Job, p: &mut Params) -> Result<u32> {
+    let mut flags = 0;
     p.segment_first = pk.segments.len() as u32;
     match &job.excitation {
         Excitation::Sine(s) => {
@@ -564,7 +589,13 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
         }
     }
     p.segment_count = pk.segments.len() as u32 - p.segment_first;
-    // observers
+    Ok(flags)
+}
+
+/// The observers: decimation, measurement start, harmonic fit, histogram and recording;
+/// returns their flags.
+fn pack_observers(job: &Job, index: usize, slots: &mut Vec<usize>, p: &mut Params) -> Result<u32> {
+    let mut flags = 0;
     let dec = job.decimation.max(1) as u64;
     p.decimation = dec as u32;
     p.sample_start = first_sample_step(job.measure_start, job.dt, dec, job.steps)
@@ -589,8 +620,7 @@ fn pack_job(pk: &mut Packer, job: &Job, index: usize, slots: &mut Vec<usize>) ->
         p.record_slot = slots.len() as u32;
         slots.push(index);
     }
-    p.flags = flags;
-    Ok(p)
+    Ok(flags)
 }
 
 #[cfg(test)]
