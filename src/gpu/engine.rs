@@ -410,6 +410,85 @@ impl GpuEngine {
         Ok(w)
     }
 
+    /// Timestamp queries around every dispatch of a batch, resolved once at the end: the
+    /// query set, its resolve buffer and its readback buffer. `None` without timestamps or
+    /// when the schedule has more dispatches than a query set holds
+    /// (`QUERY_SET_MAX_QUERIES`: a longer schedule goes untimed).
+    fn kernel_timer(&self, batch: &Batch) -> Option<KernelTimer> {
+        let dev = &self.ctx.device;
+        let most_chunks = batch
+            .max_steps
+            .div_ceil(batch.steps_per_dispatch.max(1))
+            .max(1);
+        (self.ctx.timestamps && 2 * most_chunks <= wgpu::QUERY_SET_MAX_QUERIES as u64).then(|| {
+            let count = 2 * most_chunks as u32;
+            let set = dev.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("kernel time"),
+                ty: wgpu::QueryType::Timestamp,
+                count,
+            });
+            let size = count as u64 * wgpu::QUERY_SIZE as u64;
+            let resolve = dev.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("kernel time resolve"),
+                size,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            });
+            let read = dev.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("kernel time read"),
+                size,
+                usage: READBACK,
+                mapped_at_creation: false,
+            });
+            (set, resolve, read)
+        })
+    }
+
+    /// Copies the accumulators (`acc` through `staging`) out once per batch, resolving the
+    /// `dispatches` timestamps pairs of `timer` in the same submission.
+    fn read_accumulators(
+        &self,
+        (acc, staging): (&wgpu::Buffer, &wgpu::Buffer),
+        acc_bytes: u64,
+        timer: Option<&KernelTimer>,
+        dispatches: usize,
+    ) -> Result<Vec<u32>> {
+        let mut enc = self
+            .ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("accumulators"),
+            });
+        enc.copy_buffer_to_buffer(acc, 0, staging, 0, acc_bytes);
+        if let Some((set, resolve, read)) = timer {
+            let used = 2 * dispatches as u32;
+            enc.resolve_query_set(set, 0..used, resolve, 0);
+            enc.copy_buffer_to_buffer(resolve, 0, read, 0, used as u64 * 8);
+        }
+        let idx = self.ctx.queue.submit([enc.finish()]);
+        self.read_words(staging, acc_bytes, Some(idx), "accumulators")
+    }
+
+    /// The kernel's time (s) over `dispatches` dispatches from the resolved timestamps.
+    fn kernel_seconds_of(
+        &self,
+        timer: Option<&KernelTimer>,
+        dispatches: usize,
+    ) -> Result<Option<f64>> {
+        let Some((_, _, read)) = timer else {
+            return Ok(None);
+        };
+        let c = dispatches;
+        let t = self.read_words(read, 2 * c as u64 * 8, None, "timestamps")?;
+        let tick = self.ctx.queue.get_timestamp_period() as f64 * 1e-9;
+        let at = |i: usize| t[2 * i] as u64 | (t[2 * i + 1] as u64) << 32;
+        Ok(Some(
+            (0..c)
+                .map(|k| at(2 * k + 1).saturating_sub(at(2 * k)) as f64 * tick)
+                .sum(),
+        ))
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn run_sub_batch(
         &self,
@@ -441,13 +520,7 @@ impl GpuEngine {
         let hist_bytes = (n * batch.hist_stride * 4) as u64;
         let stride = batch.acc_stride;
         // record slots of this sub-batch: (local variant, slot)
-        let slots: Vec<(usize, usize)> = batch
-            .record_slots
-            .iter()
-            .enumerate()
-            .filter(|(_, &v)| range.contains(&v))
-            .map(|(s, &v)| (v - range.start, s))
-            .collect();
+        let slots = record_slots(batch, &range);
         let recording = !slots.is_empty();
         let mut accs: Vec<Accumulator> = jobs[range.clone()]
             .iter()
@@ -487,33 +560,7 @@ impl GpuEngine {
         };
         // timestamps around every dispatch, resolved once at the end (a query set holds at most
         // QUERY_SET_MAX_QUERIES: a longer schedule goes untimed)
-        let most_chunks = batch
-            .max_steps
-            .div_ceil(batch.steps_per_dispatch.max(1))
-            .max(1);
-        let timer = (self.ctx.timestamps && 2 * most_chunks <= wgpu::QUERY_SET_MAX_QUERIES as u64)
-            .then(|| {
-                let count = 2 * most_chunks as u32;
-                let set = dev.create_query_set(&wgpu::QuerySetDescriptor {
-                    label: Some("kernel time"),
-                    ty: wgpu::QueryType::Timestamp,
-                    count,
-                });
-                let size = count as u64 * wgpu::QUERY_SIZE as u64;
-                let resolve = dev.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("kernel time resolve"),
-                    size,
-                    usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                    mapped_at_creation: false,
-                });
-                let read = dev.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("kernel time read"),
-                    size,
-                    usage: READBACK,
-                    mapped_at_creation: false,
-                });
-                (set, resolve, read)
-            });
+        let timer = self.kernel_timer(batch);
         let adaptive = !self.policy.software
             && !recording
             && self.opts.steps_per_dispatch.is_none()
@@ -524,16 +571,7 @@ impl GpuEngine {
         while start < batch.max_steps || c == 0 {
             let end = (start + steps_per_dispatch).min(batch.max_steps);
             let last = end >= batch.max_steps;
-            let ch = Chunk {
-                step_end: end as u32,
-                first: (c == 0) as u32,
-                n_variants: n as u32,
-                groups_x: gx,
-                acc_stride: stride as u32,
-                hist_stride: batch.hist_stride as u32,
-                rec_capacity: batch.rec_capacity as u32,
-                pad: 0,
-            };
+            let ch = chunk_uniform(batch, end, c, n, gx);
             queue.write_buffer(chunk_buf, 0, bytemuck::bytes_of(&ch));
             let mut enc = dev.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("chunk"),
@@ -541,22 +579,7 @@ impl GpuEngine {
             if c == 0 && hist_bytes > 0 {
                 enc.clear_buffer(hist, 0, None);
             }
-            {
-                let writes = timer
-                    .as_ref()
-                    .map(|(set, ..)| wgpu::ComputePassTimestampWrites {
-                        query_set: set,
-                        beginning_of_pass_write_index: Some(2 * c as u32),
-                        end_of_pass_write_index: Some(2 * c as u32 + 1),
-                    });
-                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("integrate"),
-                    timestamp_writes: writes,
-                });
-                pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, bind, &[]);
-                pass.dispatch_workgroups(gx, gy, 1);
-            }
+            dispatch(&mut enc, (pipeline, bind), timer.as_ref(), c, (gx, gy));
             let slot = c % 2;
             if recording {
                 enc.copy_buffer_to_buffer(rec, 0, &staging[slot], 0, rec_bytes);
@@ -595,33 +618,10 @@ impl GpuEngine {
             process(&mut accs, p)?;
         }
         // the accumulators, once per batch
-        let words = {
-            let mut enc = dev.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("accumulators"),
-            });
-            enc.copy_buffer_to_buffer(acc, 0, &staging[0], 0, acc_bytes);
-            if let Some((set, resolve, read)) = &timer {
-                let used = 2 * c as u32;
-                enc.resolve_query_set(set, 0..used, resolve, 0);
-                enc.copy_buffer_to_buffer(resolve, 0, read, 0, used as u64 * 8);
-            }
-            let idx = queue.submit([enc.finish()]);
-            self.read_words(&staging[0], acc_bytes, Some(idx), "accumulators")?
-        };
+        let words = self.read_accumulators((acc, &staging[0]), acc_bytes, timer.as_ref(), c)?;
         let hist_words = self.read_words(hist_staging, hist_bytes, None, "histograms")?;
-        self.add_kernel_seconds(match &timer {
-            Some((_, _, read)) => {
-                let t = self.read_words(read, 2 * c as u64 * 8, None, "timestamps")?;
-                let tick = queue.get_timestamp_period() as f64 * 1e-9;
-                let at = |i: usize| t[2 * i] as u64 | (t[2 * i + 1] as u64) << 32;
-                Some(
-                    (0..c)
-                        .map(|k| at(2 * k + 1).saturating_sub(at(2 * k)) as f64 * tick)
-                        .sum(),
-                )
-            }
-            None => None,
-        });
+        let seconds = self.kernel_seconds_of(timer.as_ref(), c)?;
+        self.add_kernel_seconds(seconds);
         let hs = batch.hist_stride;
         accs.into_par_iter()
             .enumerate()
@@ -755,4 +755,56 @@ impl Engine for GpuEngine {
     fn tabulated_roads(&self) -> bool {
         false
     }
+}
+
+/// A batch's timestamp queries: the query set, its resolve buffer, its readback buffer.
+type KernelTimer = (wgpu::QuerySet, wgpu::Buffer, wgpu::Buffer);
+
+/// The record slots of the sub-batch `range`: (variant within it, slot).
+fn record_slots(batch: &Batch, range: &std::ops::Range<usize>) -> Vec<(usize, usize)> {
+    batch
+        .record_slots
+        .iter()
+        .enumerate()
+        .filter(|(_, &v)| range.contains(&v))
+        .map(|(s, &v)| (v - range.start, s))
+        .collect()
+}
+
+/// The uniform of dispatch `c` of a sub-batch of `n` variants in `gx` columns of groups, up
+/// to step `end`.
+fn chunk_uniform(batch: &Batch, end: u64, c: usize, n: usize, gx: u32) -> Chunk {
+    Chunk {
+        step_end: end as u32,
+        first: (c == 0) as u32,
+        n_variants: n as u32,
+        groups_x: gx,
+        acc_stride: batch.acc_stride as u32,
+        hist_stride: batch.hist_stride as u32,
+        rec_capacity: batch.rec_capacity as u32,
+        pad: 0,
+    }
+}
+
+/// Encodes dispatch `c`: the integration pass over `(gx, gy)` groups, timed into `timer`'s
+/// queries `2c` and `2c + 1`.
+fn dispatch(
+    enc: &mut wgpu::CommandEncoder,
+    (pipeline, bind): (&wgpu::ComputePipeline, &wgpu::BindGroup),
+    timer: Option<&KernelTimer>,
+    c: usize,
+    (gx, gy): (u32, u32),
+) {
+    let writes = timer.map(|(set, ..)| wgpu::ComputePassTimestampWrites {
+        query_set: set,
+        beginning_of_pass_write_index: Some(2 * c as u32),
+        end_of_pass_write_index: Some(2 * c as u32 + 1),
+    });
+    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+        label: Some("integrate"),
+        timestamp_writes: writes,
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, bind, &[]);
+    pass.dispatch_workgroups(gx, gy, 1);
 }
