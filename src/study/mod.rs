@@ -21,9 +21,12 @@ pub mod cli;
 pub mod eusama;
 pub mod fit_bilinear;
 pub mod fit_linear;
+mod fit_output;
 pub mod frf;
+pub mod grid;
 pub mod iso2631;
 pub mod optimize;
+mod optimize_output;
 pub mod output;
 pub mod report;
 
