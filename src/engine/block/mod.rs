@@ -367,7 +367,63 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
     profile: Profile,
 ) -> Vec<(usize, VariantResult)> {
     const { assert!(N.is_multiple_of(S::W) && N.is_multiple_of(D::W)) };
-    let lane = |i: usize| &jobs[idx[i.min(idx.len() - 1)]];
+    let fx = block_fixed::<S, N>(jobs, idx, profile);
+    // Welch observers of the block's jobs, fed after each accepted chunk
+    let mut spectral: Vec<Option<SpectralObserver>> = idx
+        .iter()
+        .map(|&i| {
+            let (o, r) = jobs[i].observers.spectral.as_ref()?;
+            Some(
+                SpectralObserver::new(o.clone(), r.clone())
+                    .expect("Welch options are validated when the plan is built"),
+            )
+        })
+        .collect();
+    let welch: [bool; N] = std::array::from_fn(|i| spectral.get(i).is_some_and(Option::is_some));
+    let mut ln = block_lanes::<S, N>(jobs, idx, profile, &fx, welch);
+    integrate::<S, D, N, T>(jobs, idx, profile, &fx, &mut ln, &mut spectral);
+    spectral
+        .into_iter()
+        .enumerate()
+        .map(|(i, welch)| {
+            let outcome = match ln.diverged[i] {
+                Some(d) => Outcome {
+                    steps: d,
+                    diverged_at: Some(d as f64 * fx.dt),
+                },
+                None => Outcome {
+                    steps: fx.steps[i],
+                    diverged_at: None,
+                },
+            };
+            (
+                idx[i],
+                VariantResult {
+                    outcome,
+                    observers: Observers {
+                        spectral: welch,
+                        ..ln.obs.extract(i)
+                    },
+                },
+            )
+        })
+        .collect()
+}
+
+/// Job `idx[i]` of a block, the last one for the padding lanes past `idx.len()`.
+fn block_lane<'a>(jobs: &'a [Job], idx: &[usize], i: usize) -> &'a Job {
+    &jobs[idx[i.min(idx.len() - 1)]]
+}
+
+/// What stays fixed while the block of jobs `idx` runs: the lanes' parameters (for the
+/// general profile with the spring and damper offsets that make the forces zero at static
+/// equilibrium exactly, in the kernel's own arithmetic), steps, observed windows, step sizes.
+fn block_fixed<S: Simd, const N: usize>(
+    jobs: &[Job],
+    idx: &[usize],
+    profile: Profile,
+) -> Fixed<S::E, N> {
+    let lane = |i: usize| block_lane(jobs, idx, i);
     let dt = lane(0).dt;
     let dec = lane(0).decimation as u64;
     let systems: Vec<&System<f64>> = (0..N).map(|i| &lane(i).system).collect();
@@ -391,18 +447,14 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
     let h = E::<S>::from_f64(dt);
     let mut steps = [0u64; N];
     let mut first_obs = [0u64; N];
-    let mut lift_off = [0u64; N];
     for i in 0..N {
         let j = lane(i);
         steps[i] = j.steps;
         first_obs[i] = first_observed(j.measure_start, dt, dec);
-        lift_off[i] = j.system.tire.lift_off as u64;
     }
-    let wheel_load = p.wheel_load.map(Real::to_f64);
-    let contact_threshold = p.contact_threshold.map(Real::to_f64);
     let sub = dec * ANCHOR_STEPS.div_ceil(dec);
     let (obs_all, obs_any) = Fixed::<E<S>, N>::observed_ranges(&steps, &first_obs);
-    let fx = Fixed {
+    Fixed {
         obs_all,
         obs_any,
         p,
@@ -412,9 +464,21 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
         h: [h, h * E::<S>::from_f64(0.5), h / E::<S>::from_f64(6.0)],
         dec,
         sub,
-    };
+    }
+}
+
+/// The block's lanes at `t = 0`: at rest on the road's start, with the road term and the
+/// observers of every lane (`welch`: the lanes with a Welch observer).
+fn block_lanes<S: Simd, const N: usize>(
+    jobs: &[Job],
+    idx: &[usize],
+    profile: Profile,
+    fx: &Fixed<S::E, N>,
+    welch: [bool; N],
+) -> Lanes<S::E, N> {
+    let lane = |i: usize| block_lane(jobs, idx, i);
     let excitations: Vec<&Excitation> = (0..N).map(|i| &lane(i).excitation).collect();
-    let road = RoadGen::<N>::new(&excitations, dt);
+    let road = RoadGen::<N>::new(&excitations, fx.dt);
     let (z0, v0) = road.exact(0.0);
     let harmonic = lane(0).observers.harmonic.map(|(_, k)| {
         let mut f = [0.0; N];
@@ -433,18 +497,7 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
         }
         (bins, lo, hi)
     });
-    // Welch observers of the block's jobs, fed after each accepted chunk
-    let mut spectral: Vec<Option<SpectralObserver>> = idx
-        .iter()
-        .map(|&i| {
-            let (o, r) = jobs[i].observers.spectral.as_ref()?;
-            Some(
-                SpectralObserver::new(o.clone(), r.clone())
-                    .expect("Welch options are validated when the plan is built"),
-            )
-        })
-        .collect();
-    let zero = [E::<S>::ZERO; N];
+    let zero = [S::E::ZERO; N];
     let mut ln = Lanes {
         st: State {
             zs: zero,
@@ -453,20 +506,20 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
             vu: zero,
             fh: zero,
         },
-        road_z: z0.map(E::<S>::from_f64),
-        road_v: v0.map(E::<S>::from_f64),
-        road_term: [E::<S>::ZERO; N],
+        road_z: z0.map(S::E::from_f64),
+        road_v: v0.map(S::E::from_f64),
+        road_term: zero,
         step: StepRoad::zero(),
         road,
         obs: LaneObservers::new(ObserverSetup {
             harmonic,
-            interval: dec as f64 * dt,
+            interval: fx.dec as f64 * fx.dt,
             histogram,
-            lift_off,
-            wheel_load,
-            contact: contact_threshold,
+            lift_off: std::array::from_fn(|i| lane(i).system.tire.lift_off as u64),
+            wheel_load: fx.p.wheel_load.map(Real::to_f64),
+            contact: fx.p.contact_threshold.map(Real::to_f64),
             active: Response::ALL.map(|r| lane(0).observers.wants(r)),
-            spectral: std::array::from_fn(|i| spectral.get(i).is_some_and(Option::is_some)),
+            spectral: welch,
         }),
         tripped: false,
         alive: [true; N],
@@ -482,11 +535,26 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
         };
         r.store(&mut ln.road_term, u);
     }
+    ln
+}
+
+/// Runs the block to its last lane's end in checked chunks: a chunk whose divergence flag
+/// trips is replayed from its snapshot with the reference's exact per-step test. Feeds the
+/// Welch observers after each accepted chunk and the progress hook as it goes; stops early
+/// when every lane diverged or the batch is abandoned.
+fn integrate<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
+    jobs: &[Job],
+    idx: &[usize],
+    profile: Profile,
+    fx: &Fixed<S::E, N>,
+    ln: &mut Lanes<S::E, N>,
+    spectral: &mut [Option<SpectralObserver>],
+) {
     // one set of parameters for every lane (a map over the excitation only)?
     let uniform = (1..idx.len()).all(|i| jobs[idx[i]].system == jobs[idx[0]].system);
     let last = fx.steps.iter().copied().max().unwrap_or(0);
     let welch = spectral.iter().any(Option::is_some);
-    let chunk = sub * if welch { CHECK_SUBS } else { CHECK_SUBS_LONG };
+    let chunk = fx.sub * if welch { CHECK_SUBS } else { CHECK_SUBS_LONG };
     let mut n = 0;
     // variant-steps this block has reported to the progress hook
     let mut reported = 0u64;
@@ -495,14 +563,14 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
         let n1 = (n + chunk).min(last);
         let snapshot = ln.clone();
         ln.tripped = false;
-        isa::span::<T, S, D, N>(profile, uniform, &fx, &mut ln, n, n1, false);
-        if kernel::flagged(&fx, &ln, n) {
-            ln = snapshot;
-            isa::span::<T, S, D, N>(profile, uniform, &fx, &mut ln, n, n1, true);
+        isa::span::<T, S, D, N>(profile, uniform, fx, ln, n, n1, false);
+        if kernel::flagged(fx, ln, n) {
+            *ln = snapshot;
+            isa::span::<T, S, D, N>(profile, uniform, fx, ln, n, n1, true);
         }
         n = n1;
-        ln.obs.drain_spectra(&mut spectral);
-        kernel::retire(&fx, &mut ln, n);
+        ln.obs.drain_spectra(spectral);
+        kernel::retire(fx, ln, n);
         let now: u64 = idx.iter().map(|&i| jobs[i].steps.min(n)).sum();
         super::progress::stepped(now - reported);
         reported = now;
@@ -514,34 +582,7 @@ fn run_block<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
     // diverged lanes end early: their planned steps count as done
     super::progress::stepped(planned - reported);
     super::progress::finished(idx.len() as u64);
-    spectral
-        .into_iter()
-        .enumerate()
-        .map(|(i, welch)| {
-            let outcome = match ln.diverged[i] {
-                Some(d) => Outcome {
-                    steps: d,
-                    diverged_at: Some(d as f64 * dt),
-                },
-                None => Outcome {
-                    steps: fx.steps[i],
-                    diverged_at: None,
-                },
-            };
-            (
-                idx[i],
-                VariantResult {
-                    outcome,
-                    observers: Observers {
-                        spectral: welch,
-                        ..ln.obs.extract(i)
-                    },
-                },
-            )
-        })
-        .collect()
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -284,11 +284,20 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
     /// [`LaneObservers::flush`], masked or (every lane observing) not.
     #[inline(always)]
     fn fold<D: Simd<E = f64>, const MASKED: bool>(&mut self) {
-        let len = self.buf.len;
-        let chunks = N / D::W;
         // With the first harmonic only (two basis functions besides 1), a response's
         // projections are folded in the same pass as its statistics.
         let fused = self.harmonic.as_ref().is_some_and(|h| h.harmonics == 1);
+        self.fold_statistics::<D, MASKED>(fused);
+        self.fold_counts::<D, MASKED>();
+        self.fold_harmonic::<D, MASKED>(fused);
+    }
+
+    /// The buffered samples into each reported response's min, max, `Σy` and `Σy²` (and,
+    /// `fused`, its projections on the first harmonic's two basis functions).
+    #[inline(always)]
+    fn fold_statistics<D: Simd<E = f64>, const MASKED: bool>(&mut self, fused: bool) {
+        let len = self.buf.len;
+        let chunks = N / D::W;
         let mut proj = if fused {
             std::mem::take(&mut self.harmonic.as_mut().expect("checked").proj)
         } else {
@@ -338,6 +347,13 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
         if fused {
             self.harmonic.as_mut().expect("checked").proj = proj;
         }
+    }
+
+    /// The buffered samples into the sample, lift-off and bump-stop counts.
+    #[inline(always)]
+    fn fold_counts<D: Simd<E = f64>, const MASKED: bool>(&mut self) {
+        let len = self.buf.len;
+        let chunks = N / D::W;
         let one = Vx::<D>::splat(1.0);
         let zero = Vx::<D>::splat(0.0);
         for u in 0..chunks {
@@ -360,9 +376,18 @@ impl<E: Real, const N: usize> LaneObservers<E, N> {
             l.store(&mut self.counts[1], u);
             b.store(&mut self.counts[2], u);
         }
+    }
+
+    /// The buffered samples into the harmonic fit's Gram matrix and projections (those that
+    /// [`LaneObservers::fold_statistics`] did not fold, `fused`).
+    #[inline(always)]
+    fn fold_harmonic<D: Simd<E = f64>, const MASKED: bool>(&mut self, fused: bool) {
+        let len = self.buf.len;
+        let chunks = N / D::W;
         let Some(h) = &self.harmonic else {
             return;
         };
+        let one = Vx::<D>::splat(1.0);
         let nb = 2 * h.harmonics; // basis functions besides φ_0
         let n = nb + 1;
         let mut gram = std::mem::take(&mut self.harmonic.as_mut().expect("checked").gram);

@@ -447,27 +447,7 @@ impl<E: Real, const N: usize> Params<E, N> {
                 .map(|h| 1.0 / h.time_constant)
                 .unwrap_or(0.0)
         };
-        let spring_curves: Vec<Hinges> = (0..N)
-            .map(|i| {
-                let s = &lane(i).spring;
-                match &s.curve {
-                    SpringCurve::Linear { rate } => Hinges::line(*rate),
-                    SpringCurve::Table(t) => Hinges::table(t.x(), t.y()),
-                }
-            })
-            .collect();
-        let damper_curves: Vec<Hinges> = (0..N)
-            .map(|i| match &lane(i).damper.curve {
-                DamperCurve::Linear { coefficient } => Hinges::line(*coefficient),
-                DamperCurve::Bilinear {
-                    c_low,
-                    c_high,
-                    v_knee,
-                } => Hinges::bilinear(*c_low, *c_high, *v_knee),
-                DamperCurve::Table(t) => Hinges::table(t.x(), t.y()),
-                DamperCurve::Adjustable { .. } => Hinges::line(0.0),
-            })
-            .collect();
+        let (spring_curves, damper_curves) = curves::<N>(&lane);
         let mut p = Self {
             inv_sprung_mass: arr(&|s| s.inv_sprung_mass),
             inv_unsprung_mass: arr(&|s| s.inv_unsprung_mass),
@@ -571,18 +551,27 @@ impl<E: Real, const N: usize> Params<E, N> {
                 b.min(h)
             }),
         };
-        // Derived in the lane type, as the reference derives them at run time.
+        p.derive_in_lane_type(&lane, dt);
+        p
+    }
+
+    /// The coefficients derived in the lane type, as the reference derives them at run time:
+    /// the bilinear slope change `c_l - c_h` (N s/m), the negated knee (m/s), the contact
+    /// threshold (m, the smaller of bump-stop gap and hard limit, rounded first) and the
+    /// stage increments' mass ratios `h/2 (-m_s/m_u - 1)`, `h (-m_s/m_u - 1)` (s).
+    fn derive_in_lane_type<'a>(&mut self, lane: &dyn Fn(usize) -> &'a System<f64>, dt: f64) {
+        let c = |v: f64| E::from_f64(v);
         for i in 0..N {
             let sys = lane(i);
             if let DamperCurve::Bilinear { c_low, c_high, .. } = sys.damper.curve {
-                p.damper_delta[i] = c(c_low) - c(c_high);
+                self.damper_delta[i] = c(c_low) - c(c_high);
             }
-            p.damper_knee_neg[i] = -p.damper_knee[i];
+            self.damper_knee_neg[i] = -self.damper_knee[i];
             // The reference's contact test runs in the lane type: compare against the rounded
             // thresholds.
             let b = sys.spring.bump_stop.map(|b| c(b.gap));
             let h = sys.spring.hard_limit.map(|h| c(h.compression));
-            p.contact_threshold[i] = match (b, h) {
+            self.contact_threshold[i] = match (b, h) {
                 (Some(b), Some(h)) => {
                     if b < h {
                         b
@@ -597,11 +586,39 @@ impl<E: Real, const N: usize> Params<E, N> {
         }
         for i in 0..N {
             let r = -lane(i).inv_unsprung_mass / lane(i).inv_sprung_mass - 1.0;
-            p.half_mass_ratio_neg_m1[i] = c(0.5 * dt * r);
-            p.full_mass_ratio_neg_m1[i] = c(dt * r);
+            self.half_mass_ratio_neg_m1[i] = c(0.5 * dt * r);
+            self.full_mass_ratio_neg_m1[i] = c(dt * r);
         }
-        p
     }
+}
+
+/// The spring's and the damper's force curves of each lane as hinge sums (an adjustable
+/// damper's is zero here: it runs on the scalar engine).
+fn curves<'a, const N: usize>(
+    lane: &dyn Fn(usize) -> &'a System<f64>,
+) -> (Vec<Hinges>, Vec<Hinges>) {
+    let spring: Vec<Hinges> = (0..N)
+        .map(|i| {
+            let s = &lane(i).spring;
+            match &s.curve {
+                SpringCurve::Linear { rate } => Hinges::line(*rate),
+                SpringCurve::Table(t) => Hinges::table(t.x(), t.y()),
+            }
+        })
+        .collect();
+    let damper: Vec<Hinges> = (0..N)
+        .map(|i| match &lane(i).damper.curve {
+            DamperCurve::Linear { coefficient } => Hinges::line(*coefficient),
+            DamperCurve::Bilinear {
+                c_low,
+                c_high,
+                v_knee,
+            } => Hinges::bilinear(*c_low, *c_high, *v_knee),
+            DamperCurve::Table(t) => Hinges::table(t.x(), t.y()),
+            DamperCurve::Adjustable { .. } => Hinges::line(0.0),
+        })
+        .collect();
+    (spring, damper)
 }
 
 /// The friction's smoothing velocity `v_ε` (m/s) as the kernel takes it: at least

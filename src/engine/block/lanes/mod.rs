@@ -89,7 +89,9 @@ pub struct ExpTable<E: 'static> {
     pub poly: &'static [E],
 }
 
-/// `2^(j/16)` for `j = 0..15`, rounded to nearest (`docs/exp_poly.py`, mpmath at 50 digits).
+/// `2^(j/16)` for `j = 0..15`, rounded to nearest (`docs/exp_poly.py`, mpmath at 50 digits):
+/// the table of the AVX-512 registers' `exp2_sixteenths`.
+#[cfg(any(test, target_arch = "x86_64"))]
 pub const EXP2_SIXTEENTHS: [f64; 16] = [
     1.0,
     1.0442737824274138,

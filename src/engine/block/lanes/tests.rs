@@ -285,6 +285,12 @@ fn edge_inputs() -> Vec<f64> {
     v
 }
 
+/// A two-operand operation of the scalar reference.
+type Reference<E> = fn(E, E) -> E;
+
+/// An operation's name, its result in a register of `S`, and the reference that should give it.
+type Case<S> = (&'static str, <S as Simd>::R, Reference<<S as Simd>::E>);
+
 /// Every element-wise operation of `S` against [`Scalar`] on [`edge_inputs`], lane by lane,
 /// bit for bit (`mad` to a rounding where one side fuses and the other does not).
 fn elementwise_matches_scalar<S: Simd>() {
@@ -304,7 +310,7 @@ fn elementwise_matches_scalar<S: Simd>() {
         for u in 0..16 / w {
             let a = S::load(&buf_a, u);
             let b = S::load(&buf_b, u);
-            let ops: [(&str, S::R, fn(S::E, S::E) -> S::E); 9] = [
+            let ops: [Case<S>; 9] = [
                 ("add", S::add(a, b), One::<S::E>::add),
                 ("sub", S::sub(a, b), One::<S::E>::sub),
                 ("mul", S::mul(a, b), One::<S::E>::mul),
