@@ -583,6 +583,7 @@ fn integrate<S: Simd, D: Simd<E = f64>, const N: usize, T: Target>(
     super::progress::stepped(planned - reported);
     super::progress::finished(idx.len() as u64);
 }
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,19 +10,14 @@ use super::Simd;
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Scalar<E>(std::marker::PhantomData<E>);
 
-#[cfg(all(test, target_arch = "aarch64"))]
-const SCALAR_FMA: bool = true;
-#[cfg(any(test, not(any(target_arch = "x86_64", target_arch = "aarch64"))))]
-#[cfg(not(target_arch = "aarch64"))]
-const SCALAR_FMA: bool = false;
-
 #[cfg(any(test, not(any(target_arch = "x86_64", target_arch = "aarch64"))))]
 impl<E: super::Real> Simd for Scalar<E> {
     type E = E;
     type R = E;
     type K = bool;
     const W: usize = 1;
-    const FMA: bool = SCALAR_FMA;
+    // aarch64 rounds `a · b + c` once in its scalar unit as in NEON; x86-64 without FMA twice
+    const FMA: bool = cfg!(target_arch = "aarch64");
     #[inline(always)]
     unsafe fn load_ptr(p: *const E) -> E {
         // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract).
@@ -60,7 +55,7 @@ impl<E: super::Real> Simd for Scalar<E> {
     }
     #[inline(always)]
     fn mad(a: E, b: E, c: E) -> E {
-        if SCALAR_FMA {
+        if Self::FMA {
             a.mul_add(b, c)
         } else {
             a * b + c

@@ -292,9 +292,10 @@ type Reference<E> = fn(E, E) -> E;
 type Case<S> = (&'static str, <S as Simd>::R, Reference<<S as Simd>::E>);
 
 /// Every element-wise operation of `S` against [`Scalar`] on [`edge_inputs`], lane by lane,
-/// bit for bit (`mad` to a rounding where one side fuses and the other does not).
+/// bit for bit (`mad` too: the portable registers fuse it exactly where `Scalar` does).
 fn elementwise_matches_scalar<S: Simd>() {
     type One<E> = Scalar<E>;
+    assert_eq!(S::FMA, One::<S::E>::FMA, "mad rounds as the reference does");
     let xs = edge_inputs();
     let e = |x: f64| S::E::from_f64(x);
     let bits = |x: S::E| x.to_f64().to_bits();
@@ -310,8 +311,11 @@ fn elementwise_matches_scalar<S: Simd>() {
         for u in 0..16 / w {
             let a = S::load(&buf_a, u);
             let b = S::load(&buf_b, u);
-            let ops: [Case<S>; 9] = [
+            let ops: [Case<S>; 12] = [
                 ("add", S::add(a, b), One::<S::E>::add),
+                ("mad", S::mad(a, b, a), |a, b| One::<S::E>::mad(a, b, a)),
+                ("abs", S::abs(a), |a, _| One::<S::E>::abs(a)),
+                ("neg", S::neg(a), |a, _| One::<S::E>::neg(a)),
                 ("sub", S::sub(a, b), One::<S::E>::sub),
                 ("mul", S::mul(a, b), One::<S::E>::mul),
                 ("div", S::div(a, b), One::<S::E>::div),

@@ -122,7 +122,7 @@ impl Simd for NeonD {
     #[inline(always)]
     fn kbits(k: uint64x2_t) -> u64 {
         // SAFETY: register operands only; NEON is in every aarch64 CPU.
-        unsafe { (vgetq_lane_u64::<0>(k) & 1) | ((vgetq_lane_u64::<1>(k) & 1) << 1) }
+        unsafe { vaddvq_u64(vandq_u64(k, vld1q_u64([1u64, 2].as_ptr()))) }
     }
     #[inline(always)]
     fn kand(a: uint64x2_t, b: uint64x2_t) -> uint64x2_t {
@@ -156,9 +156,10 @@ impl Simd for NeonS {
     unsafe fn kload_ptr(p: *const u64) -> uint32x4_t {
         // SAFETY: the caller guarantees `p .. p + W` is readable (the trait's contract); NEON is in every aarch64 CPU.
         unsafe {
-            let lane = |k: usize| ((*p.add(k) != 0) as u32).wrapping_neg();
-            let m = [lane(0), lane(1), lane(2), lane(3)];
-            vld1q_u32(m.as_ptr())
+            // each u64 lane's "non-zero" mask, narrowed to 32 bits
+            let lo = vld1q_u64(p);
+            let hi = vld1q_u64(p.add(2));
+            vcombine_u32(vmovn_u64(vtstq_u64(lo, lo)), vmovn_u64(vtstq_u64(hi, hi)))
         }
     }
     #[inline(always)]
@@ -252,14 +253,7 @@ impl Simd for NeonS {
     #[inline(always)]
     fn kbits(k: uint32x4_t) -> u64 {
         // SAFETY: register operands only; NEON is in every aarch64 CPU.
-        unsafe {
-            let mut m = [0u32; 4];
-            vst1q_u32(m.as_mut_ptr(), k);
-            m.iter()
-                .enumerate()
-                .map(|(i, &x)| ((x & 1) as u64) << i)
-                .sum()
-        }
+        unsafe { vaddvq_u32(vandq_u32(k, vld1q_u32([1u32, 2, 4, 8].as_ptr()))) as u64 }
     }
     #[inline(always)]
     fn kand(a: uint32x4_t, b: uint32x4_t) -> uint32x4_t {
